@@ -22,7 +22,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/socketcan.cmake)
 # Both ends of the rig-to-ECU interface in one process (rig sim --mode fast with the mock ECU).
 add_library(hil_bridge_ecu_link STATIC ${CMAKE_CURRENT_LIST_DIR}/src/ecu_link.cc)
 add_library(hilrig::ecu_link ALIAS hil_bridge_ecu_link)
-target_link_libraries(hil_bridge_ecu_link PUBLIC hilrig::dbc hilrig::abs sim_core
+target_link_libraries(hil_bridge_ecu_link PUBLIC hilrig::dbc hilrig::abs sim_core hilrig::lcmtypes
   PRIVATE hilrig::warnings)
 
 # The processes on the bus: rig ecu (the mock ECU) and rig bridge (LCM <-> CAN).

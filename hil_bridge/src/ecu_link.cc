@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "hil_bridge/dbc_parser.h"
+#include "sim_core/config.h"
+#include "sim_core/core/state_message.h"
 
 namespace hilrig::bridge {
 namespace {
@@ -37,7 +39,8 @@ void WheelSignalIndices(const LinkedMessage& ws, const LinkedMessage& p, const L
 
 bool Encoded(dbc::Status s) { return s == dbc::Status::kOk || s == dbc::Status::kClamped; }
 
-// Packs m.values, then the counter and checksum; advances the counter and the schedule.
+// Packs m.values, then the counter and checksum; advances the counter and the schedule (on a
+// fixed grid, so late calls do not stretch the cycle; more than a cycle late starts afresh).
 void Pack(LinkedMessage* m, double t_s, BusFrame* out) {
   out->id = m->msg->id;
   out->extended = m->msg->extended;
@@ -50,45 +53,297 @@ void Pack(LinkedMessage* m, double t_s, BusFrame* out) {
   }
   m->protection.Apply(m->counter, payload);
   m->counter = m->protection.rolling().Next(m->counter);
-  m->next_s = t_s + m->cycle_s;
+  m->next_s += m->cycle_s;
+  if (m->next_s <= t_s + 1e-9) m->next_s = t_s + m->cycle_s;
+}
+
+// The vehicle_state_t fields a TX signal can be filled from.
+struct NamedScalar {
+  const char* name;
+  double hilrig::vehicle_state_t::*field;
+};
+struct NamedWheels {
+  const char* name;
+  double (hilrig::vehicle_state_t::*field)[4];
+};
+using VS = hilrig::vehicle_state_t;
+constexpr NamedScalar kScalars[] = {
+    {"sim_time_s", &VS::sim_time_s},
+    {"x_m", &VS::x_m},
+    {"y_m", &VS::y_m},
+    {"z_m", &VS::z_m},
+    {"roll_rad", &VS::roll_rad},
+    {"pitch_rad", &VS::pitch_rad},
+    {"yaw_rad", &VS::yaw_rad},
+    {"vx_mps", &VS::vx_mps},
+    {"vy_mps", &VS::vy_mps},
+    {"vz_mps", &VS::vz_mps},
+    {"p_radps", &VS::p_radps},
+    {"q_radps", &VS::q_radps},
+    {"r_radps", &VS::r_radps},
+    {"speed_mps", &VS::speed_mps},
+    {"ax_mps2", &VS::ax_mps2},
+    {"ay_mps2", &VS::ay_mps2},
+    {"az_mps2", &VS::az_mps2},
+    {"fx_cg_mps2", &VS::fx_cg_mps2},
+    {"fy_cg_mps2", &VS::fy_cg_mps2},
+    {"fz_cg_mps2", &VS::fz_cg_mps2},
+    {"fx_head_mps2", &VS::fx_head_mps2},
+    {"fy_head_mps2", &VS::fy_head_mps2},
+    {"fz_head_mps2", &VS::fz_head_mps2},
+    {"master_pressure_bar", &VS::master_pressure_bar},
+    {"engine_rpm", &VS::engine_rpm},
+    {"steering_wheel_angle_rad", &VS::steering_wheel_angle_rad},
+    {"throttle", &VS::throttle},
+    {"brake_pedal_force_n", &VS::brake_pedal_force_n},
+};
+constexpr NamedWheels kWheels[] = {
+    {"wheel_omega_radps", &VS::wheel_omega_radps},
+    {"wheel_speed_mps", &VS::wheel_speed_mps},
+    {"slip", &VS::slip},
+    {"slip_angle_rad", &VS::slip_angle_rad},
+    {"fx_n", &VS::fx_n},
+    {"fy_n", &VS::fy_n},
+    {"fz_n", &VS::fz_n},
+    {"caliper_pressure_bar", &VS::caliper_pressure_bar},
+    {"brake_torque_nm", &VS::brake_torque_nm},
+    {"suspension_travel_m", &VS::suspension_travel_m},
+    {"steer_angle_rad", &VS::steer_angle_rad},
+    {"mu_road", &VS::mu_road},
+};
+
+// "name[i]" -> name, i; "name" -> name, -1. False when the brackets are malformed.
+bool SplitIndex(std::string_view s, std::string_view* name, int* index) {
+  const std::size_t open = s.find('[');
+  if (open == std::string_view::npos) {
+    *name = s;
+    *index = -1;
+    return true;
+  }
+  if (s.size() != open + 3 || s.back() != ']' || s[open + 1] < '0' || s[open + 1] > '9')
+    return false;
+  *name = s.substr(0, open);
+  *index = s[open + 1] - '0';
+  return true;
+}
+
+checksum::ChecksumKind KindOf(const std::string& s) {
+  if (s == "crc8_sae_j1850") return checksum::ChecksumKind::kCrc8SaeJ1850;
+  if (s == "e2e_p01") return checksum::ChecksumKind::kE2eP01;
+  if (s == "xor8") return checksum::ChecksumKind::kXor8;
+  if (s == "sum8") return checksum::ChecksumKind::kSum8;
+  return checksum::ChecksumKind::kNone;
+}
+
+checksum::DataIdMode ModeOf(const std::string& s) {
+  if (s == "alternating") return checksum::DataIdMode::kAlternating;
+  if (s == "low") return checksum::DataIdMode::kLow;
+  if (s == "nibble") return checksum::DataIdMode::kNibble;
+  return checksum::DataIdMode::kBoth;
+}
+
+std::string SignalNames(const dbc::Message& m) {
+  std::string names;
+  for (const dbc::Signal& s : m.signals()) names += (names.empty() ? "" : ", ") + s.name;
+  return names;
 }
 
 }  // namespace
 
-LinkedMessage LinkMessage(const dbc::Database& db, const char* name) {
+RxCounters& RxCounters::operator+=(const RxCounters& o) {
+  ok += o.ok;
+  bad_length += o.bad_length;
+  bad_checksum += o.bad_checksum;
+  bad_counter += o.bad_counter;
+  bad_value += o.bad_value;
+  timeouts += o.timeouts;
+  return *this;
+}
+
+bool FindStateField(std::string_view name, StateField* out) {
+  std::string_view base;
+  int index = -1;
+  if (!SplitIndex(name, &base, &index)) return false;
+  *out = StateField{};
+  if (index < 0) {
+    for (const NamedScalar& f : kScalars) {
+      if (base == f.name) {
+        out->scalar = f.field;
+        return true;
+      }
+    }
+    if (base == "gear") out->small = &VS::gear;
+    if (base == "abs_available") out->small = &VS::abs_available;
+    return out->small != nullptr;
+  }
+  if (index > 3) return false;
+  for (const NamedWheels& f : kWheels) {
+    if (base == f.name) {
+      out->wheels = f.field;
+      out->wheel = index;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string StateFieldNames() {
+  std::string s;
+  for (const NamedScalar& f : kScalars) s += std::string(s.empty() ? "" : ", ") + f.name;
+  s += ", gear, abs_available";
+  for (const NamedWheels& f : kWheels) s += std::string(", ") + f.name + "[0..3]";
+  return s;
+}
+
+LinkedMessage LinkMessage(const dbc::Database& db, const sim_core::CanMessageMap& map,
+                          const std::string& map_file) {
+  using sim_core::ConfigError;
+  const std::string side = map.tx ? "tx" : "rx";
   LinkedMessage m;
-  m.msg = db.FindMessage(name);
-  if (!m.msg) throw std::runtime_error(std::string("DBC: expected a message ") + name);
-  m.cycle_s = m.msg->cycle_time_ms.value_or(10.0) / 1000.0;
+  m.msg = db.FindMessage(map.message);
+  if (!m.msg) {
+    std::string names;
+    for (const dbc::Message& o : db.messages()) names += (names.empty() ? "" : ", ") + o.name;
+    throw ConfigError(map_file, map.line, side + ".message",
+                      "expected a message of the DBC (" + names + "); got \"" + map.message + "\"");
+  }
+  const std::string where = side + " " + map.message;
+  const double dbc_cycle = m.msg->cycle_time_ms.value_or(0.0) / 1000.0;
+  m.every_frame = map.cycle == sim_core::CanMessageMap::Cycle::kEveryFrame;
+  if (map.cycle == sim_core::CanMessageMap::Cycle::kFixed) {
+    m.cycle_s = map.cycle_s;
+  } else if (dbc_cycle > 0) {
+    m.cycle_s = dbc_cycle;
+  } else if (map.tx && !m.every_frame) {
+    throw ConfigError(map_file, map.line, where + ".cycle",
+                      "\"dbc\", but the DBC gives no GenMsgCycleTime for " + map.message +
+                          "; expected \"frame\" or seconds");
+  } else {
+    m.cycle_s = 0.01;
+  }
+  m.timeout_s = map.timeout_s > 0 ? map.timeout_s : 10.0 * m.cycle_s;
+  if (!map.tx && map.timeout_s <= 0 && dbc_cycle <= 0) {
+    throw ConfigError(map_file, map.line, where + ".timeout_s",
+                      "missing; the DBC gives no GenMsgCycleTime for " + map.message);
+  }
+
+  // Counter and checksum.
+  const int len = m.msg->length;
   checksum::ChecksumConfig cs;
+  cs.kind = KindOf(map.checksum);
   checksum::RollingCounter rolling;
   dbc::SignalRef counter;
-  const std::string n = name;
-  if (n == "ABS_PRESSURES") {
-    cs.kind = checksum::ChecksumKind::kE2eP01;
-    cs.byte_index = 7;
-    cs.e2e.data_id = 0x0220;
-    cs.e2e.mode = checksum::DataIdMode::kBoth;
-    cs.e2e.crc_offset_bits = 56;
-    cs.e2e.counter_offset_bits = 48;
-    cs.e2e.data_length_bits = 64;
-    rolling.bits = 4;
-    rolling.modulo = 15;
-  } else if (n == "ABS_STATUS") {
-    cs.kind = checksum::ChecksumKind::kXor8;
-    cs.byte_index = 7;
-    counter = m.msg->Signal("AbsStatus_Counter");
-  } else if (n == "WHEEL_SPEEDS") {
-    cs.kind = checksum::ChecksumKind::kCrc8SaeJ1850;
-    cs.byte_index = 7;
-    counter = m.msg->Signal("WheelSpeeds_Counter");
-  } else if (n == "BRAKE_DEMAND") {
-    cs.kind = checksum::ChecksumKind::kCrc8SaeJ1850;
-    cs.byte_index = 7;
-    counter = m.msg->Signal("BrakeDemand_Counter");
+  if (!map.counter.empty()) {
+    counter = m.msg->FindSignal(map.counter);
+    if (!counter.valid()) {
+      throw ConfigError(map_file, map.line, where + ".counter",
+                        "expected a signal of " + map.message + " (" + SignalNames(*m.msg) +
+                            "); got \"" + map.counter + "\"");
+    }
+    const dbc::Signal& c = counter.signal();
+    if (c.is_signed || c.value_type != dbc::ValueType::kInteger || c.length > 32 ||
+        c.factor != 1.0 || c.offset != 0.0) {
+      throw ConfigError(map_file, map.line, where + ".counter",
+                        "expected an unsigned integer signal of at most 32 bits with factor 1 and "
+                        "offset 0 (" +
+                            map.counter + " is not)");
+    }
+    rolling.bits = static_cast<std::uint8_t>(c.length);
+  }
+  if (cs.kind != checksum::ChecksumKind::kNone) {
+    const int byte = map.checksum_byte >= 0 ? map.checksum_byte : len - 1;
+    const int covered = map.checksum_length > 0 ? map.checksum_length : len;
+    if (byte >= len || covered > len || byte >= covered) {
+      throw ConfigError(map_file, map.line, where + ".checksum",
+                        "expected the checksum byte (" + std::to_string(byte) +
+                            ") inside the covered bytes (" + std::to_string(covered) + ") of the " +
+                            std::to_string(len) + "-byte message");
+    }
+    cs.byte_index = static_cast<std::uint16_t>(byte);
+    cs.length_bytes = static_cast<std::uint16_t>(map.checksum_length);
+    if (cs.kind == checksum::ChecksumKind::kE2eP01) {
+      cs.e2e.data_id = static_cast<std::uint16_t>(map.e2e_data_id);
+      cs.e2e.mode = ModeOf(map.e2e_data_id_mode);
+      cs.e2e.crc_offset_bits = static_cast<std::uint16_t>(
+          map.e2e_crc_offset_bits >= 0 ? map.e2e_crc_offset_bits : (len - 1) * 8);
+      cs.e2e.counter_offset_bits = static_cast<std::uint16_t>(map.e2e_counter_offset_bits);
+      cs.e2e.nibble_offset_bits = static_cast<std::uint16_t>(map.e2e_nibble_offset_bits);
+      cs.e2e.data_length_bits = static_cast<std::uint16_t>(covered * 8);
+      if (cs.e2e.crc_offset_bits / 8 >= covered || cs.e2e.counter_offset_bits + 4 > covered * 8) {
+        throw ConfigError(map_file, map.line, where + ".checksum",
+                          "expected the E2E CRC and counter inside the " + std::to_string(covered) +
+                              " covered bytes");
+      }
+    }
   }
   m.protection = checksum::MessageProtection(counter, cs, rolling);
+
+  // Start values for the signals nobody maps (GenSigStartValue, else 0).
+  for (std::size_t k = 0; k < m.msg->signal_count(); ++k) {
+    const dbc::Signal& sig = m.msg->signals()[k];
+    m.values[k] = sig.start_value_raw ? *sig.start_value_raw * sig.factor + sig.offset : 0.0;
+  }
+
+  // Signals.
+  if (map.signals.size() > m.signals.size()) {
+    throw ConfigError(map_file, map.line, where + ".signals", "expected at most 64 signals");
+  }
+  for (const sim_core::CanSignalMap& sm : map.signals) {
+    LinkedSignal ls;
+    const dbc::SignalRef ref = m.msg->FindSignal(sm.signal);
+    if (!ref.valid()) {
+      throw ConfigError(map_file, sm.line, where + ".signal",
+                        "expected a signal of " + map.message + " (" + SignalNames(*m.msg) +
+                            "); got \"" + sm.signal + "\"");
+    }
+    if (sm.signal == map.counter) {
+      throw ConfigError(map_file, sm.line, where + ".signal",
+                        sm.signal + " is the message's counter; it is not mapped to a field");
+    }
+    ls.index = ref.index();
+    ls.scale = sm.scale;
+    ls.offset = sm.offset;
+    ls.absolute = sm.absolute;
+    ls.has_above = sm.above.has_value();
+    ls.above = sm.above.value_or(0.0);
+    if (map.tx) {
+      if (!FindStateField(sm.field, &ls.source)) {
+        throw ConfigError(map_file, sm.line, where + "." + sm.signal + ".field",
+                          "expected a numeric vehicle_state_t field (" + StateFieldNames() +
+                              "); got \"" + sm.field + "\"");
+      }
+    } else {
+      std::string_view base;
+      int index = -1;
+      const bool split = SplitIndex(sm.field, &base, &index);
+      if (split && base == "pressure_bar" && index >= 0 && index < 4) {
+        ls.target = RxTarget::kPressure;
+      } else if (split && base == "abs_active" && index >= 0 && index < 4) {
+        ls.target = RxTarget::kAbsActive;
+      } else if (split && base == "warning_lamp" && index < 0) {
+        ls.target = RxTarget::kWarningLamp;
+      } else if (split && base == "fault_code" && index < 0) {
+        ls.target = RxTarget::kFaultCode;
+      } else {
+        throw ConfigError(map_file, sm.line, where + "." + sm.signal + ".field",
+                          "expected an ecu_brake_t field (pressure_bar[0..3], abs_active[0..3], "
+                          "warning_lamp, fault_code); got \"" +
+                              sm.field + "\"");
+      }
+      ls.wheel = std::max(index, 0);
+    }
+    m.signals[static_cast<std::size_t>(m.signal_count++)] = ls;
+  }
   return m;
+}
+
+const sim_core::CanMessageMap& FindMapped(const sim_core::CanMapping& map, bool tx,
+                                          const char* message) {
+  for (const sim_core::CanMessageMap& m : tx ? map.tx : map.rx) {
+    if (m.message == message) return m;
+  }
+  throw std::runtime_error(map.source_file + ": expected a [[" + (tx ? "tx" : "rx") +
+                           "]] message " + message);
 }
 
 bool ReceiveChecked(LinkedMessage* m, std::span<const std::uint8_t> payload, double t_s) {
@@ -102,9 +357,11 @@ bool ReceiveChecked(LinkedMessage* m, std::span<const std::uint8_t> payload, dou
   }
   const std::uint32_t c = m->protection.ReadCounter(payload);
   // A repeated counter, or a jump after a recent frame, is refused; after a silence longer
-  // than 10 cycles any counter starts a new sequence.
-  const bool recent = m->last_rx_s >= 0 && t_s - m->last_rx_s <= 10.0 * m->cycle_s;
-  if (m->has_counter && recent && m->protection.rolling().Delta(m->counter, c) != 1) {
+  // than the timeout any counter starts a new sequence. A message without a counter has no
+  // sequence (its ReadCounter is always 0).
+  const bool recent = m->fresh(t_s);
+  if (m->has_counter && recent && m->protection.has_counter() &&
+      m->protection.rolling().Delta(m->counter, c) != 1) {
     ++m->rx.bad_counter;
     m->counter = c;  // resynchronise on the next one
     return false;
@@ -121,80 +378,162 @@ bool ReceiveChecked(LinkedMessage* m, std::span<const std::uint8_t> payload, dou
   m->counter = c;
   m->has_counter = true;
   m->last_rx_s = t_s;
+  m->was_fresh = true;
   ++m->rx.ok;
   return true;
 }
 
 // ------------------------------------------------------------------------------- rig side
 
-RigSide::RigSide(const dbc::Database& db)
-    : wheel_speeds_(LinkMessage(db, "WHEEL_SPEEDS")),
-      brake_demand_(LinkMessage(db, "BRAKE_DEMAND")),
-      pressures_(LinkMessage(db, "ABS_PRESSURES")),
-      status_(LinkMessage(db, "ABS_STATUS")) {
-  WheelSignalIndices(wheel_speeds_, pressures_, status_, &ws_index_, &p_index_, &active_index_);
-  mc_index_ = Index(*brake_demand_.msg, "MasterCylPressure");
-  pedal_index_ = Index(*brake_demand_.msg, "BrakePedalPressed");
-  force_index_ = Index(*brake_demand_.msg, "BrakePedalForce");
-  vref_index_ = Index(*brake_demand_.msg, "VehicleSpeedRef");
-  lamp_index_ = Index(*status_.msg, "AbsWarningLamp");
-}
-
-int RigSide::Transmit(double t_s, const sim_core::VehicleModel& model, BusFrame* out) {
-  const sim_core::ModelOutput& o = model.output();
-  RigValues v;
-  for (int i = 0; i < 4; ++i) v.wheel_speed_mps[i] = std::fabs(o.corner[i].wheel_speed_mps);
-  v.master_pressure_bar = o.master_pressure_bar;
-  v.speed_mps = o.speed_mps;
-  return Transmit(t_s, v, out);
-}
-
-int RigSide::Transmit(double t_s, const RigValues& v, BusFrame* out) {
-  int n = 0;
-  if (t_s + 1e-9 >= wheel_speeds_.next_s) {
-    for (int i = 0; i < 4; ++i)
-      wheel_speeds_.values[ws_index_[i]] = v.wheel_speed_mps[i] * kKmhPerMps;
-    Pack(&wheel_speeds_, t_s, &out[n++]);
+RigSide::RigSide(const dbc::Database& db, const sim_core::CanMapping& map) {
+  if (map.tx.size() > kMaxMessages || map.rx.size() > kMaxMessages) {
+    throw sim_core::ConfigError(
+        map.source_file, 1, "",
+        "expected at most " + std::to_string(kMaxMessages) + " [[tx]] and as many [[rx]] messages");
   }
-  if (t_s + 1e-9 >= brake_demand_.next_s) {
-    brake_demand_.values[mc_index_] = v.master_pressure_bar;
-    brake_demand_.values[pedal_index_] = v.master_pressure_bar > 1.0 ? 1.0 : 0.0;
-    brake_demand_.values[force_index_] = v.master_pressure_bar / 0.3;
-    brake_demand_.values[vref_index_] = v.speed_mps * kKmhPerMps;
-    Pack(&brake_demand_, t_s, &out[n++]);
+  for (const sim_core::CanMessageMap& m : map.tx)
+    tx_[n_tx_++] = LinkMessage(db, m, map.source_file);
+  for (const sim_core::CanMessageMap& m : map.rx) {
+    rx_[n_rx_] = LinkMessage(db, m, map.source_file);
+    const LinkedMessage& l = rx_[n_rx_];
+    for (int k = 0; k < l.signal_count; ++k) {
+      const LinkedSignal& s = l.signals[k];
+      const sim_core::CanSignalMap& sm = m.signals[static_cast<std::size_t>(k)];
+      auto once = [&](int* slot, const char* what) {
+        if (*slot >= 0 && *slot != n_rx_) {
+          throw sim_core::ConfigError(map.source_file, sm.line, "rx " + m.message,
+                                      std::string(what) + " is already mapped from " +
+                                          rx_[*slot].msg->name +
+                                          "; expected each ecu_brake_t field from one message");
+        }
+        *slot = n_rx_;
+      };
+      if (s.target == RxTarget::kPressure) once(&pressure_msg_[s.wheel], sm.field.c_str());
+      if (s.target == RxTarget::kAbsActive || s.target == RxTarget::kWarningLamp ||
+          s.target == RxTarget::kFaultCode)
+        once(&status_msg_, "the status (abs_active, warning_lamp, fault_code)");
+    }
+    ++n_rx_;
+  }
+}
+
+int RigSide::Transmit(double t_s, const hilrig::vehicle_state_t& s, bool new_state, BusFrame* out) {
+  int n = 0;
+  for (int k = 0; k < n_tx_; ++k) {
+    LinkedMessage& m = tx_[k];
+    if (m.every_frame ? !new_state : t_s + 1e-9 < m.next_s) continue;
+    for (int j = 0; j < m.signal_count; ++j) {
+      const LinkedSignal& ls = m.signals[j];
+      double v = ls.source.Get(s);
+      if (ls.absolute) v = std::fabs(v);
+      v = v * ls.scale + ls.offset;
+      if (ls.has_above) v = v > ls.above ? 1.0 : 0.0;
+      m.values[ls.index] = v;
+    }
+    Pack(&m, t_s, &out[n++]);
   }
   sent_ += n;
   return n;
 }
 
-void RigSide::Receive(const BusFrame& f, double t_s) {
-  const std::span<const std::uint8_t> payload(f.data.data(), f.len);
-  if (f.id == pressures_.msg->id && ReceiveChecked(&pressures_, payload, t_s)) {
-    for (int i = 0; i < 4; ++i) pressure_bar_[i] = pressures_.values[p_index_[i]];
-  } else if (f.id == status_.msg->id && ReceiveChecked(&status_, payload, t_s)) {
-    for (int i = 0; i < 4; ++i) abs_active_[i] = status_.values[active_index_[i]] > 0.5;
-    lamp_ = status_.values[lamp_index_] > 0.5;
+RigSide::RxResult RigSide::Receive(const BusFrame& f, double t_s) {
+  for (int k = 0; k < n_rx_; ++k) {
+    LinkedMessage& m = rx_[k];
+    if (f.id != m.msg->id || f.extended != m.msg->extended) continue;
+    if (!ReceiveChecked(&m, std::span<const std::uint8_t>(f.data.data(), f.len), t_s))
+      return RxResult::kRejected;
+    for (int j = 0; j < m.signal_count; ++j) {
+      const LinkedSignal& ls = m.signals[j];
+      const double v = m.values[ls.index] * ls.scale + ls.offset;
+      switch (ls.target) {
+        case RxTarget::kPressure:
+          pressure_bar_[ls.wheel] = v;
+          break;
+        case RxTarget::kAbsActive:
+          abs_active_[ls.wheel] = v > 0.5;
+          break;
+        case RxTarget::kWarningLamp:
+          lamp_ = v > 0.5;
+          break;
+        case RxTarget::kFaultCode:
+          fault_code_ = static_cast<std::int32_t>(std::lround(v));
+          break;
+        case RxTarget::kNone:
+          break;
+      }
+    }
+    return RxResult::kAccepted;
   }
+  return RxResult::kNotMapped;
+}
+
+int RigSide::UpdateTimeouts(double t_s) {
+  int n = 0;
+  for (int k = 0; k < n_rx_; ++k) {
+    LinkedMessage& m = rx_[k];
+    if (m.was_fresh && !m.fresh(t_s)) {
+      m.was_fresh = false;
+      ++m.rx.timeouts;
+      ++n;
+    }
+  }
+  return n;
+}
+
+void RigSide::Fill(double t_s, hilrig::ecu_brake_t* out) const {
+  bool all = true, any = false;
+  for (int i = 0; i < 4; ++i) {
+    const bool valid = pressure_msg_[i] >= 0 && rx_[pressure_msg_[i]].fresh(t_s);
+    out->pressure_bar[i] = pressure_bar_[i];
+    out->pressure_valid[i] = valid;
+    out->abs_active[i] = abs_active_[i];
+    all = all && valid;
+    any = any || valid;
+  }
+  const bool status_valid = status_msg_ >= 0 && rx_[status_msg_].fresh(t_s);
+  out->warning_lamp = lamp_;
+  out->fault_code = fault_code_;
+  out->status_valid = status_valid;
+  out->status = !any                                          ? hilrig::ecu_brake_t::OFF
+                : status_valid && fault_code_ != 0            ? hilrig::ecu_brake_t::FAULT
+                : !all || (status_msg_ >= 0 && !status_valid) ? hilrig::ecu_brake_t::DEGRADED
+                                                              : hilrig::ecu_brake_t::OK;
 }
 
 bool RigSide::pressures_fresh(double t_s) const {
-  return pressures_.last_rx_s >= 0 && t_s - pressures_.last_rx_s <= 10.0 * pressures_.cycle_s;
+  for (int i = 0; i < 4; ++i) {
+    if (pressure_msg_[i] < 0 || !rx_[pressure_msg_[i]].fresh(t_s)) return false;
+  }
+  return true;
 }
-std::int64_t RigSide::frames_rejected() const {
-  return pressures_.rx.rejected() + status_.rx.rejected();
+
+bool RigSide::carries_pressures(std::uint32_t id) const {
+  for (int i = 0; i < 4; ++i) {
+    if (pressure_msg_[i] >= 0 && rx_[pressure_msg_[i]].msg->id == id) return true;
+  }
+  return false;
 }
-std::int64_t RigSide::frames_received() const { return pressures_.rx.ok + status_.rx.ok; }
+
+RxCounters RigSide::rx_totals() const {
+  RxCounters c;
+  for (int k = 0; k < n_rx_; ++k) c += rx_[k].rx;
+  return c;
+}
+std::int64_t RigSide::frames_rejected() const { return rx_totals().rejected(); }
+std::int64_t RigSide::frames_received() const { return rx_totals().ok; }
 
 // ------------------------------------------------------------------------------- mock ECU
 
-MockEcu::MockEcu(const dbc::Database& db, const AbsParams& abs, const HydraulicParams& hydraulics,
-                 bool abs_enabled)
+MockEcu::MockEcu(const dbc::Database& db, const sim_core::CanMapping& map, const AbsParams& abs,
+                 const HydraulicParams& hydraulics, bool abs_enabled)
     : abs_(abs),
       hu_(hydraulics),
-      wheel_speeds_(LinkMessage(db, "WHEEL_SPEEDS")),
-      brake_demand_(LinkMessage(db, "BRAKE_DEMAND")),
-      pressures_(LinkMessage(db, "ABS_PRESSURES")),
-      status_(LinkMessage(db, "ABS_STATUS")) {
+      wheel_speeds_(LinkMessage(db, FindMapped(map, true, "WHEEL_SPEEDS"), map.source_file)),
+      brake_demand_(LinkMessage(db, FindMapped(map, true, "BRAKE_DEMAND"), map.source_file)),
+      pressures_(LinkMessage(db, FindMapped(map, false, "ABS_PRESSURES"), map.source_file)),
+      status_(LinkMessage(db, FindMapped(map, false, "ABS_STATUS"), map.source_file)) {
+  // This end sends on the DBC's cycle whatever the rig's mapping says of its own timing.
+  for (LinkedMessage* m : {&pressures_, &status_}) m->every_frame = false;
   abs_.SetEnabled(abs_enabled);
   WheelSignalIndices(wheel_speeds_, pressures_, status_, &ws_index_, &p_index_, &active_index_);
   mc_index_ = Index(*brake_demand_.msg, "MasterCylPressure");
@@ -257,16 +596,19 @@ std::int64_t MockEcu::frames_rejected() const {
 
 // ------------------------------------------------------------------------------- in process
 
-InProcessEcu::InProcessEcu(const std::string& dbc_path, bool abs_enabled)
+InProcessEcu::InProcessEcu(const std::string& dbc_path, const std::string& mapping_path,
+                           bool abs_enabled)
     : db_(dbc::LoadDbcFile(dbc_path)),
-      rig_(db_),
-      ecu_(db_, AbsParams{}, HydraulicParams{}, abs_enabled),
+      map_(sim_core::LoadCanMapping(mapping_path)),
+      rig_(db_, map_),
+      ecu_(db_, map_, AbsParams{}, HydraulicParams{}, abs_enabled),
       abs_enabled_(abs_enabled) {}
 
 void InProcessEcu::BeforeStep(double t_s, const sim_core::VehicleModel& model,
                               sim_core::ModelInput* in) {
-  BusFrame frames[4];
-  const int n_rig = rig_.Transmit(t_s, model, frames);
+  sim_core::core::FillVehicleState(model, in->driver, false, 0, &state_);
+  BusFrame frames[RigSide::kMaxMessages];
+  const int n_rig = rig_.Transmit(t_s, state_, true, frames);
   for (int i = 0; i < n_rig; ++i) ecu_.Receive(frames[i], t_s);
   ecu_.Step(t_s, t_s > last_t_ ? t_s - last_t_ : model.integration().frame_period_s);
   last_t_ = t_s;

@@ -810,7 +810,27 @@ RigParams LoadRig(const std::string& path) {
       }
       r.can_dbc_file = resolved.string();
       r.can_bitrate_bps = t.OptInteger("bitrate_bps", 10000, 8000000).value_or(r.can_bitrate_bps);
+      if (const auto map = t.OptString("mapping")) {
+        const std::filesystem::path m =
+            (std::filesystem::path(path).parent_path() / *map).lexically_normal();
+        if (!std::filesystem::is_regular_file(m, ec)) {
+          t.Fail("mapping", "expected an existing mapping file (got \"" + *map +
+                                "\", resolved to " + m.string() + ")");
+        }
+        r.can_mapping_file = m.string();
+      } else {
+        // The mapping that goes with the DBC: hilrig_abs.dbc -> hilrig_abs.map.toml.
+        std::filesystem::path m = resolved;
+        m.replace_extension(".map.toml");
+        if (!std::filesystem::is_regular_file(m, ec)) {
+          t.Fail("mapping", "missing; expected a mapping file (none given and no " + m.string() +
+                                " beside the DBC)");
+        }
+        r.can_mapping_file = m.string();
+      }
       r.mock_ecu_abs = t.OptBool("mock_ecu_abs").value_or(r.mock_ecu_abs);
+      r.can_raw = t.OptBool("raw_frames").value_or(r.can_raw);
+      r.can_rt_priority = t.OptInteger("priority", 0, 99).value_or(r.can_rt_priority);
       t.Finish();
     }
   }
@@ -826,6 +846,117 @@ RigParams LoadRig(const std::string& path) {
   }
   root.Finish();
   return r;
+}
+
+namespace {
+
+CanMessageMap ReadCanMessage(Table& t, bool tx) {
+  CanMessageMap m;
+  m.tx = tx;
+  m.line = t.line();
+  m.message = t.String("message");
+  if (tx) {
+    if (const toml::node* n = t.Raw("cycle")) {
+      if (const auto* s = n->as_string(); s && s->get() == "dbc") {
+        m.cycle = CanMessageMap::Cycle::kDbc;
+      } else if (s && s->get() == "frame") {
+        m.cycle = CanMessageMap::Cycle::kEveryFrame;
+      } else if (n->is_number() && n->value<double>().value_or(0) > 0 &&
+                 n->value<double>().value_or(0) <= 10.0) {
+        m.cycle = CanMessageMap::Cycle::kFixed;
+        m.cycle_s = *n->value<double>();
+      } else {
+        t.Fail(*n, t.Key("cycle"),
+               "expected \"dbc\", \"frame\" or seconds in (0, 10] (got " + Describe(*n) + ")");
+      }
+    }
+  } else {
+    m.timeout_s = t.OptNumber("timeout_s", Positive(60.0)).value_or(0.0);
+  }
+  m.counter = t.OptString("counter").value_or("");
+  Table cs = t.Sub("checksum", false);
+  if (cs.present()) {
+    static const std::vector<std::string_view> kKinds = {"none", "crc8_sae_j1850", "e2e_p01",
+                                                         "xor8", "sum8"};
+    m.checksum = std::string(kKinds[*cs.OptChoice("kind", kKinds, true)]);
+    m.checksum_byte = cs.OptInteger("byte", 0, 63).value_or(-1);
+    m.checksum_length = cs.OptInteger("length", 1, 64).value_or(0);
+    if (m.checksum == "e2e_p01") {
+      m.e2e_data_id = cs.OptInteger("data_id", 0, 0xFFFF).value_or(0);
+      static const std::vector<std::string_view> kModes = {"both", "alternating", "low", "nibble"};
+      m.e2e_data_id_mode = std::string(kModes[cs.OptChoice("data_id_mode", kModes).value_or(0)]);
+      m.e2e_crc_offset_bits = cs.OptInteger("crc_offset_bits", 0, 504).value_or(-1);
+      m.e2e_counter_offset_bits =
+          cs.OptInteger("counter_offset_bits", 0, 508).value_or(m.e2e_counter_offset_bits);
+      m.e2e_nibble_offset_bits =
+          cs.OptInteger("nibble_offset_bits", 0, 508).value_or(m.e2e_nibble_offset_bits);
+      if (m.e2e_crc_offset_bits >= 0 && m.e2e_crc_offset_bits % 8 != 0)
+        cs.Fail("crc_offset_bits", "expected a multiple of 8");
+      if (m.e2e_counter_offset_bits % 4 != 0)
+        cs.Fail("counter_offset_bits", "expected a multiple of 4");
+      if (m.e2e_nibble_offset_bits % 4 != 0)
+        cs.Fail("nibble_offset_bits", "expected a multiple of 4");
+      if (!m.counter.empty())
+        t.Fail("counter",
+               "expected no counter signal with checksum e2e_p01 (the profile "
+               "places the counter at checksum.counter_offset_bits)");
+    }
+    cs.Finish();
+  }
+  std::vector<Table> signals = t.Tables("signals");
+  if (signals.empty()) t.Fail("signals", "expected at least one { signal = ..., field = ... }");
+  for (Table& st : signals) {
+    CanSignalMap sm;
+    sm.line = st.line();
+    sm.signal = st.String("signal");
+    sm.field = st.String("field");
+    sm.scale = st.OptNumber("scale", Closed(-1e9, 1e9)).value_or(1.0);
+    if (sm.scale == 0.0) st.Fail("scale", "expected a non-zero number");
+    sm.offset = st.OptNumber("offset", Closed(-1e9, 1e9)).value_or(0.0);
+    if (tx) {
+      sm.absolute = st.OptBool("abs").value_or(false);
+      sm.above = st.OptNumber("above", Closed(-1e9, 1e9));
+    }
+    st.Finish();
+    for (const CanSignalMap& other : m.signals) {
+      if (other.signal == sm.signal) {
+        throw ConfigError(st.file(), sm.line, st.Key("signal"),
+                          "signal " + sm.signal + " is mapped twice (first at line " +
+                              std::to_string(other.line) + ")");
+      }
+    }
+    m.signals.push_back(sm);
+  }
+  t.Finish();
+  return m;
+}
+
+}  // namespace
+
+CanMapping LoadCanMapping(const std::string& path) {
+  const toml::table doc = Parse(path);
+  Table root(path, &doc, "", 1);
+  CanMapping map;
+  map.source_file = path;
+  for (Table& t : root.Tables("tx")) map.tx.push_back(ReadCanMessage(t, true));
+  for (Table& t : root.Tables("rx")) map.rx.push_back(ReadCanMessage(t, false));
+  root.Finish();
+  if (map.tx.empty() && map.rx.empty())
+    throw ConfigError(path, 1, "", "expected [[tx]] and/or [[rx]] messages");
+  // A message is sent or received, once.
+  std::vector<const CanMessageMap*> all;
+  for (const CanMessageMap& m : map.tx) all.push_back(&m);
+  for (const CanMessageMap& m : map.rx) all.push_back(&m);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (all[j]->message == all[i]->message) {
+        throw ConfigError(path, all[i]->line, all[i]->tx ? "tx" : "rx",
+                          "message " + all[i]->message + " is mapped twice (first at line " +
+                              std::to_string(all[j]->line) + ")");
+      }
+    }
+  }
+  return map;
 }
 
 }  // namespace sim_core

@@ -47,7 +47,39 @@ hilrig_add_kernel_test(NAME three_process_split_mu
   COMMAND ${CMAKE_CURRENT_LIST_DIR}/three_process.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
   TIMEOUT 1200)
 
+# The same three in real time, with can-utils and lcm-logger as peers: the cycle on the wire,
+# a cangen flood, a silent ECU and injected frames (realtime_bus.sh). Alone on the machine: its
+# timing needs the VM's two CPUs.
+hilrig_add_kernel_test(NAME realtime_bus
+  COMMAND ${CMAKE_CURRENT_LIST_DIR}/realtime_bus.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
+  TIMEOUT 600)
+set_tests_properties(realtime_bus PROPERTIES RUN_SERIAL TRUE)
+
 add_executable(bus_stats_tests ${CMAKE_CURRENT_LIST_DIR}/bus_stats_test.cc)
 target_link_libraries(bus_stats_tests PRIVATE hil_bridge_process GTest::gtest GTest::gtest_main
   hilrig::warnings)
 gtest_discover_tests(bus_stats_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The bus tests' log reader (an LCM log as text lines for awk).
+add_executable(bus_log ${CMAKE_CURRENT_LIST_DIR}/bus_log.cc)
+target_link_libraries(bus_log PRIVATE hilrig::lcmtypes hilrig::warnings)
+
+# The LCM <-> DBC mapping files (rigs/dbc/*.map.toml): loading, linking, cycles, protections,
+# ecu_brake_t status and the refusal of bad files.
+add_executable(can_mapping_tests ${CMAKE_CURRENT_LIST_DIR}/can_mapping_test.cc)
+target_link_libraries(can_mapping_tests PRIVATE hilrig::ecu_link GTest::gmock GTest::gtest
+  GTest::gtest_main hilrig::warnings)
+target_compile_definitions(can_mapping_tests PRIVATE HILRIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(can_mapping_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The rig file's ABS switch reaches the fast mode's in-process mock ECU; --abs overrides it.
+add_test(NAME rig_file_abs_switch_off
+  COMMAND rig sim --rig ${CMAKE_CURRENT_LIST_DIR}/rigs/vcan_abs_off.toml
+    --scenario ${PROJECT_SOURCE_DIR}/rigs/scenarios/split_mu_stop_100kmh.toml)
+set_tests_properties(rig_file_abs_switch_off PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "mock ECU: +ABS off;")
+add_test(NAME rig_file_abs_switch_flag_overrides
+  COMMAND rig sim --rig ${CMAKE_CURRENT_LIST_DIR}/rigs/vcan_abs_off.toml --abs on
+    --scenario ${PROJECT_SOURCE_DIR}/rigs/scenarios/split_mu_stop_100kmh.toml)
+set_tests_properties(rig_file_abs_switch_flag_overrides PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "mock ECU: +ABS on;")

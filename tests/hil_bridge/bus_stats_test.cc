@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "hil_bridge/bus_processes.h"
+#include "hilrig/can_stats_t.hpp"
+#include "lcmtypes/channels.h"
 
 namespace hilrig::bridge {
 namespace {
@@ -15,17 +17,29 @@ TEST(BusStats, FrameBits) {
 }
 
 TEST(BusStats, TextAndChannel) {
-  CanStatsSnapshot s;
-  s.state = "error-passive";
-  s.tx = 10;
-  s.rx = 20;
-  s.rejected = 3;
-  s.rx_dropped = 4;
-  s.backoffs = 5;
+  hilrig::can_stats_t s{};
+  s.state = hilrig::can_stats_t::ERROR_PASSIVE;
   s.load_pct = 12.345;
+  s.frames_per_s = 600.04;
+  s.bus_frames = 30;
+  s.tx_frames = 10;
+  s.tx_dropped = 1;
+  s.tx_backoffs = 5;
+  s.rx_frames = 20;
+  s.rx_dropped = 4;
+  s.rx_rejected = 10;
+  s.rx_bad_length = 1;
+  s.rx_bad_checksum = 2;
+  s.rx_bad_counter = 3;
+  s.rx_bad_value = 4;
+  s.rx_timeouts = 6;
+  s.error_frames = 7;
   EXPECT_EQ(FormatCanStats(s),
-            "state=error-passive tx=10 rx=20 rejected=3 rx_dropped=4 backoffs=5 load_pct=12.35");
-  EXPECT_EQ(CanStatsChannel("vcan0"), "HILRIG_CAN_STATS_VCAN0");
+            "state=error-passive load_pct=12.35 frames_per_s=600.0 bus=30 tx=10 tx_dropped=1 "
+            "backoffs=5 rx=20 rx_dropped=4 rejected=10 (length=1 checksum=2 counter=3 value=4) "
+            "timeouts=6 error_frames=7");
+  EXPECT_EQ(CanChannel(hilrig::channels::kCanStatsPrefix, "vcan0"), "HILRIG_CAN_STATS_VCAN0");
+  EXPECT_EQ(CanChannel(hilrig::channels::kCanRawPrefix, "can1"), "HILRIG_CAN_RAW_CAN1");
 }
 
 }  // namespace

@@ -19,6 +19,11 @@ const dbc::Database& Db() {
   static const dbc::Database db = dbc::LoadDbcFile(kSrc + "/rigs/dbc/hilrig_abs.dbc");
   return db;
 }
+const sim_core::CanMapping& Map() {
+  static const sim_core::CanMapping map =
+      sim_core::LoadCanMapping(kSrc + "/rigs/dbc/hilrig_abs.map.toml");
+  return map;
+}
 
 // One pressure frame from a mock ECU whose hydraulics were given a master pressure.
 BusFrame PressureFrame(MockEcu& ecu, double t) {
@@ -33,7 +38,7 @@ BusFrame PressureFrame(MockEcu& ecu, double t) {
 
 class RigReceive : public testing::Test {
  protected:
-  RigReceive() : ecu_(Db(), AbsParams{}, HydraulicParams{}, true), rig_(Db()) {}
+  RigReceive() : ecu_(Db(), Map(), AbsParams{}, HydraulicParams{}, true), rig_(Db(), Map()) {}
   MockEcu ecu_;
   RigSide rig_;
 };
@@ -78,7 +83,8 @@ struct Stop {
 sim_core::RunResult RunSplitMu(bool abs_on) {
   const sim_core::ScenarioParams sc =
       sim_core::LoadScenario(kSrc + "/rigs/scenarios/split_mu_stop_100kmh.toml");
-  InProcessEcu ecu(kSrc + "/rigs/dbc/hilrig_abs.dbc", abs_on);
+  InProcessEcu ecu(kSrc + "/rigs/dbc/hilrig_abs.dbc", kSrc + "/rigs/dbc/hilrig_abs.map.toml",
+                   abs_on);
   sim_core::RunOptions ro;
   ro.peer = &ecu;
   return sim_core::RunScenario(sc, sim_core::LoadVehicle(sc.vehicle_file),

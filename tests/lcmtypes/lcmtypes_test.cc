@@ -16,6 +16,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "hilrig/can_frame_t.hpp"
+#include "hilrig/can_stats_t.hpp"
 #include "hilrig/driver_input_t.hpp"
 #include "hilrig/ecu_brake_t.hpp"
 #include "hilrig/frame_ack_t.hpp"
@@ -71,6 +73,10 @@ class Filler {
     const int64_t k = Next();
     x = static_cast<int16_t>((k % 2 ? -1 : 1) * (0x0102 + k));
     bytes_ += 2;
+  }
+  void Set(uint8_t& x) {
+    x = static_cast<uint8_t>(Next() * 37 % 251);
+    bytes_ += 1;
   }
   void Set(int8_t& x) {
     const int64_t k = Next();
@@ -250,6 +256,7 @@ struct Fields<hilrig::ecu_brake_t> {
     HILRIG_BOOL(warning_lamp);
     HILRIG_FIELD(fault_code);
     HILRIG_FIELD(status);
+    HILRIG_BOOL(status_valid);
     HILRIG_FIELD(rx_utime);
   }
 };
@@ -390,6 +397,54 @@ struct Fields<hilrig::frame_ack_t> {
   }
 };
 
+template <>
+struct Fields<hilrig::can_frame_t> {
+  static void Prepare(hilrig::can_frame_t&) {}
+  template <class M, class V>
+  static void Visit(M& a, M& b, V&& v) {
+    HILRIG_FIELD(utime);
+    HILRIG_FIELD(frame);
+    HILRIG_FIELD(direction);
+    HILRIG_FIELD(id);
+    HILRIG_BOOL(extended);
+    HILRIG_BOOL(fd);
+    HILRIG_BOOL(brs);
+    HILRIG_FIELD(len);
+    HILRIG_FIELD(data);
+  }
+};
+
+template <>
+struct Fields<hilrig::can_stats_t> {
+  static void Prepare(hilrig::can_stats_t&) {}
+  template <class M, class V>
+  static void Visit(M& a, M& b, V&& v) {
+    HILRIG_FIELD(utime);
+    HILRIG_FIELD(frame);
+    HILRIG_FIELD(iface);
+    HILRIG_FIELD(state);
+    HILRIG_FIELD(tx_error_counter);
+    HILRIG_FIELD(rx_error_counter);
+    HILRIG_FIELD(window_s);
+    HILRIG_FIELD(load_pct);
+    HILRIG_FIELD(frames_per_s);
+    HILRIG_FIELD(bus_frames);
+    HILRIG_FIELD(tx_frames);
+    HILRIG_FIELD(tx_dropped);
+    HILRIG_FIELD(tx_backoffs);
+    HILRIG_FIELD(rx_frames);
+    HILRIG_FIELD(rx_dropped);
+    HILRIG_FIELD(rx_rejected);
+    HILRIG_FIELD(rx_bad_length);
+    HILRIG_FIELD(rx_bad_checksum);
+    HILRIG_FIELD(rx_bad_counter);
+    HILRIG_FIELD(rx_bad_value);
+    HILRIG_FIELD(rx_timeouts);
+    HILRIG_FIELD(error_frames);
+    HILRIG_FIELD(bus_off_events);
+  }
+};
+
 #undef HILRIG_FIELD
 #undef HILRIG_BOOL
 #undef HILRIG_COUNT
@@ -418,7 +473,7 @@ using AllTypes =
     ::testing::Types<hilrig::vehicle_state_t, hilrig::driver_input_t, hilrig::ecu_brake_t,
                      hilrig::steering_feedback_t, hilrig::frame_stats_t, hilrig::heartbeat_t,
                      hilrig::state_override_t, hilrig::state_override_status_t, hilrig::rig_event_t,
-                     hilrig::frame_ack_t>;
+                     hilrig::frame_ack_t, hilrig::can_frame_t, hilrig::can_stats_t>;
 
 class TypeNames {
  public:
@@ -501,7 +556,8 @@ TEST(LcmTypes, FingerprintsDifferBetweenTypes) {
       hilrig::ecu_brake_t::getHash(),      hilrig::steering_feedback_t::getHash(),
       hilrig::frame_stats_t::getHash(),    hilrig::heartbeat_t::getHash(),
       hilrig::state_override_t::getHash(), hilrig::state_override_status_t::getHash(),
-      hilrig::rig_event_t::getHash(),      hilrig::frame_ack_t::getHash()};
+      hilrig::rig_event_t::getHash(),      hilrig::frame_ack_t::getHash(),
+      hilrig::can_frame_t::getHash(),      hilrig::can_stats_t::getHash()};
   EXPECT_EQ(std::set<int64_t>(hashes.begin(), hashes.end()).size(), hashes.size());
 }
 
@@ -527,6 +583,10 @@ TEST(LcmTypes, EveryChannelIsDocumented) {
         hilrig::channels::kEvent, hilrig::channels::kFrameAck}) {
     EXPECT_NE(text.str().find(std::string("`") + channel + "`"), std::string::npos)
         << channel << " is not documented in lcmtypes/README.md";
+  }
+  for (const char* prefix : {hilrig::channels::kCanRawPrefix, hilrig::channels::kCanStatsPrefix}) {
+    EXPECT_NE(text.str().find(std::string("`") + prefix + "<IFACE>`"), std::string::npos)
+        << prefix << "<IFACE> is not documented in lcmtypes/README.md";
   }
 }
 

@@ -28,6 +28,14 @@ TEST(ConfigRig, TheMockEcuRigNamesItsBus) {
   EXPECT_TRUE(r.can);
   EXPECT_EQ(r.can_iface, "vcan0");
   EXPECT_TRUE(std::filesystem::exists(r.can_dbc_file)) << r.can_dbc_file;
+  EXPECT_TRUE(std::filesystem::exists(r.can_mapping_file)) << r.can_mapping_file;
+  EXPECT_TRUE(r.mock_ecu_abs);
+  EXPECT_TRUE(r.can_raw);
+  EXPECT_EQ(r.can_rt_priority, 70);
+  // Without a mapping key the mapping beside the DBC is taken, and the ABS switch is read.
+  const RigParams off = LoadRig(kSrc + "/tests/hil_bridge/rigs/vcan_abs_off.toml");
+  EXPECT_FALSE(off.mock_ecu_abs);
+  EXPECT_EQ(std::filesystem::path(off.can_mapping_file).filename(), "hilrig_abs.map.toml");
   EXPECT_TRUE(r.ecu);
   EXPECT_DOUBLE_EQ(r.ecu_timeout_s, 0.05);
   EXPECT_EQ(r.rt_priority, 80);
@@ -65,6 +73,12 @@ TEST(ConfigRig, BadFilesAreRefusedByLineAndKey) {
              "ecu.timeout_s"},
         Case{"[spine]\nenabled = true\nobserver_pole = 1.5\n", 13, "spine.observer_pole"},
         Case{"[can]\niface = \"vcan0\"\ndbc = \"nope.dbc\"\n", 13, "can.dbc"},
+        Case{"[can]\niface = \"vcan0\"\ndbc = \"" + kSrc +
+                 "/rigs/dbc/hilrig_abs.dbc\"\nmapping = \"nope.map.toml\"\n",
+             14, "can.mapping"},
+        Case{"[can]\niface = \"vcan0\"\ndbc = \"" + kSrc +
+                 "/rigs/dbc/hilrig_abs.dbc\"\npriority = 100\n",
+             14, "can.priority"},
         Case{"[lockstep]\npeers = [\"\"]\n", 12, "lockstep.peers[0]"},
         Case{"[realtime2]\nx = 1\n", 11, "realtime2"}}) {
     const std::string path = Write("hilrig_bad_rig.toml", std::string(kBase) + c.extra);

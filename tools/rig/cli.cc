@@ -21,8 +21,9 @@ struct Subcommand {
 constexpr Subcommand kSubcommands[] = {
     {"sim", "run a scenario on the vehicle model (fast, realtime or lockstep)"},
     {"remote-brake", "example SPINE remote: computes one corner's caliper pressure"},
-    {"bridge", "LCM <-> CAN bridge to the ABS ECU (SocketCAN, the reference DBC)"},
+    {"bridge", "LCM <-> CAN bridge to the ABS ECU (SocketCAN, a DBC and its mapping file)"},
     {"ecu", "the mock ABS ECU on a SocketCAN interface"},
+    {"can", "encode or decode frames of the rig's DBC (cansend / candump text)"},
 };
 
 }  // namespace
@@ -120,6 +121,17 @@ int RunMain(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       return kExitUsage;
     } catch (const std::exception& e) {
       err << "rig " << cmd << ": " << e.what() << "\n";
+      return kExitError;
+    }
+  }
+  if (cmd == "can") {
+    try {
+      return RunCanCommand(rest, out, err);
+    } catch (const UsageError& e) {
+      err << "rig can: " << e.what() << "\n";
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      err << "rig can: " << e.what() << "\n";
       return kExitError;
     }
   }

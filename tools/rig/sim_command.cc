@@ -18,9 +18,8 @@
 #include "sim_core/runner.h"
 
 namespace rig {
-namespace {
 
-double ParseDouble(const std::string& opt, const std::string& s) {
+double ParseNumber(const std::string& opt, const std::string& s) {
   double v = 0;
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
   if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
@@ -28,6 +27,10 @@ double ParseDouble(const std::string& opt, const std::string& s) {
   }
   return v;
 }
+
+namespace {
+
+double ParseDouble(const std::string& opt, const std::string& s) { return ParseNumber(opt, s); }
 
 int ParseInt(const std::string& opt, const std::string& s) {
   int v = 0;
@@ -63,11 +66,14 @@ std::string SimUsage() {
          "  --duration S      override the scenario's duration_s\n"
          "  --abs on|off      fast: brake through the in-process mock ECU (ABS and hydraulic\n"
          "                    unit, over the DBC's frames, counters and checksums), ABS on or\n"
-         "                    off; without it a scenario with abs = true runs it with ABS on\n"
-         "  --dbc FILE        the interface DBC (default rigs/dbc/hilrig_abs.dbc beside the\n"
-         "                    scenario's folder)\n"
+         "                    off; without it a scenario with abs = true, or a rig file with a\n"
+         "                    [can] table, runs it with ABS as that table's mock_ecu_abs says\n"
+         "  --dbc FILE        the interface DBC (default: the rig file's, else\n"
+         "                    rigs/dbc/hilrig_abs.dbc beside the scenario's folder); its mapping\n"
+         "                    is the file beside it named *.map.toml\n"
          "  --rig FILE        rig file (rigs/rigs/*.toml): LCM URL, real-time settings, inputs,\n"
-         "                    lockstep peers; required by realtime and lockstep\n"
+         "                    lockstep peers; required by realtime and lockstep. fast uses its\n"
+         "                    [can] table (DBC, mapping, mock ECU ABS switch)\n"
          "\n"
          "Exit status: 0 ok, 1 set-up error, 2 usage error, 3 the model reported a fault,\n"
          "4 a lockstep peer went silent.\n";
@@ -156,22 +162,38 @@ int RunSim(const SimOptions& o, std::ostream& out, std::ostream& err) {
         << r.report;
     return r.exit_code;
   }
+  // Fast mode runs in one process; of a rig file it takes the [can] table (DBC, mapping and the
+  // mock ECU's ABS switch), the rest is for realtime and lockstep.
+  sim_core::RigParams rig;
   if (!o.rig_path.empty()) {
-    err << "rig sim: note: --rig " << o.rig_path << " is used by realtime and lockstep only; "
-        << "fast runs in one process with in-process peers\n";
+    rig = sim_core::LoadRig(o.rig_path);
+    if (!rig.can) {
+      err << "rig sim: note: --rig " << o.rig_path << " has no [can] table; fast mode uses only "
+          << "that table of a rig file\n";
+    }
   }
-
   sim_core::RunOptions ro;
   std::unique_ptr<hilrig::bridge::InProcessEcu> ecu;
-  const bool with_ecu = o.abs == "on" || o.abs == "off" || (o.abs.empty() && sc.abs);
+  const bool with_ecu = o.abs == "on" || o.abs == "off" || (o.abs.empty() && (sc.abs || rig.can));
   if (with_ecu) {
-    const std::string dbc = !o.dbc_path.empty()
-                                ? o.dbc_path
-                                : (std::filesystem::path(o.scenario_path).parent_path() / ".." /
-                                   "dbc" / "hilrig_abs.dbc")
-                                      .lexically_normal()
-                                      .string();
-    ecu = std::make_unique<hilrig::bridge::InProcessEcu>(dbc, o.abs != "off");
+    std::string dbc =
+        (std::filesystem::path(o.scenario_path).parent_path() / ".." / "dbc" / "hilrig_abs.dbc")
+            .lexically_normal()
+            .string();
+    std::filesystem::path mapping;
+    bool abs_on = true;
+    if (rig.can) {
+      dbc = rig.can_dbc_file;
+      mapping = rig.can_mapping_file;
+      abs_on = rig.mock_ecu_abs;
+    }
+    if (!o.dbc_path.empty()) {
+      dbc = o.dbc_path;
+      mapping.clear();
+    }
+    if (mapping.empty()) mapping = std::filesystem::path(dbc).replace_extension(".map.toml");
+    if (!o.abs.empty()) abs_on = o.abs == "on";
+    ecu = std::make_unique<hilrig::bridge::InProcessEcu>(dbc, mapping.string(), abs_on);
     ro.peer = ecu.get();
   }
   ro.csv_path = o.csv_path;
@@ -265,6 +287,7 @@ int RunBusCommand(const std::string& which, const std::vector<std::string>& args
                   std::ostream& err) {
   hilrig::bridge::BusProcessOptions opt;
   std::string rig_path, iface, dbc, abs;
+  double stats_period = 0.0;
   bool lockstep = false;
   double seconds = -1.0;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -280,12 +303,14 @@ int RunBusCommand(const std::string& which, const std::vector<std::string>& args
                     "The mock ABS ECU on a SocketCAN interface: answers every WHEEL_SPEEDS frame\n"
                     "of the reference DBC with the hydraulic unit's pressures (ABS in control).\n"
                   : "usage: rig bridge --rig FILE [--iface vcan0] [--dbc FILE] [--lockstep]\n"
-                    "                  [--seconds S]\n"
-                    "LCM <-> CAN: the vehicle state's wheel speeds and brake demand to the ECU at\n"
-                    "the DBC's cycle, the ECU's validated pressures to HILRIG_ECU_BRAKE; with\n"
-                    "--lockstep it is the core's peer 'bridge'.\n"
-                    "The rig file's [can] table gives the interface and DBC; the flags override "
-                    "it.\n");
+                    "                  [--stats-period S] [--seconds S]\n"
+                    "LCM <-> CAN as the mapping file says: the vehicle state's wheel speeds and\n"
+                    "brake demand to the ECU at their cycle (the DBC's), the ECU's validated\n"
+                    "pressures and status to HILRIG_ECU_BRAKE, every bus frame to\n"
+                    "HILRIG_CAN_RAW_<IFACE>, bus statistics to HILRIG_CAN_STATS_<IFACE> every\n"
+                    "--stats-period (1 s). With --lockstep it is the core's peer 'bridge', on sim\n"
+                    "time. The rig file's [can] table gives the interface, DBC and mapping; the\n"
+                    "flags override it (--dbc takes the mapping beside it, *.map.toml).\n");
       return kExitOk;
     } else if (a == "--iface") {
       iface = next();
@@ -298,6 +323,10 @@ int RunBusCommand(const std::string& which, const std::vector<std::string>& args
       rig_path = next();
     } else if (a == "--lockstep" && which == "bridge") {
       lockstep = true;
+    } else if (a == "--stats-period" && which == "bridge") {
+      stats_period = ParseDouble(a, next());
+      if (!(stats_period >= 0.01 && stats_period <= 3600))
+        throw UsageError("--stats-period: expected seconds in [0.01, 3600]");
     } else if (a == "--seconds") {
       seconds = ParseDouble(a, next());
     } else {
@@ -305,22 +334,30 @@ int RunBusCommand(const std::string& which, const std::vector<std::string>& args
     }
   }
   opt.dbc_path = "rigs/dbc/hilrig_abs.dbc";
+  opt.mapping_path = "rigs/dbc/hilrig_abs.map.toml";
   if (!rig_path.empty()) {
     const sim_core::RigParams rig = sim_core::LoadRig(rig_path);
     opt.lcm_url = rig.lcm_url;
     if (rig.can) {
       opt.iface = rig.can_iface;
       opt.dbc_path = rig.can_dbc_file;
+      opt.mapping_path = rig.can_mapping_file;
       opt.bitrate_bps = rig.can_bitrate_bps;
       opt.abs_enabled = rig.mock_ecu_abs;
+      opt.raw_frames = rig.can_raw;
+      opt.rt_priority = rig.can_rt_priority;
     }
   } else if (which == "bridge") {
     throw UsageError("--rig FILE is required (its lcm.url)");
   }
   if (!iface.empty()) opt.iface = iface;
-  if (!dbc.empty()) opt.dbc_path = dbc;
+  if (!dbc.empty()) {
+    opt.dbc_path = dbc;
+    opt.mapping_path = std::filesystem::path(dbc).replace_extension(".map.toml").string();
+  }
   if (!abs.empty()) opt.abs_enabled = abs == "on";
   opt.lockstep = lockstep;
+  if (stats_period > 0) opt.stats_period_s = stats_period;
   if (seconds > 0) opt.seconds = seconds;
   static std::atomic<bool> stop{false};
   std::signal(SIGINT, [](int) { stop.store(true); });

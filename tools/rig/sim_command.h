@@ -39,6 +39,12 @@ class UsageError : public std::exception {
   std::string msg_;
 };
 
+/// A whole number (from_chars: no trailing text). @throws UsageError naming `opt`.
+double ParseNumber(const std::string& opt, const std::string& text);
+
+/// `rig can encode|decode ...`: frames by hand with the mapping's counters and checksums.
+int RunCanCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
 /// Parses the arguments after `sim`. @throws UsageError.
 SimOptions ParseSimArgs(const std::vector<std::string>& args);
 

@@ -108,6 +108,8 @@ class MessageProtection {
   /// The received counter (signal or E2E nibble), 0 when the message has none.
   std::uint32_t ReadCounter(std::span<const std::uint8_t> payload) const;
 
+  /// Whether frames carry a rolling counter (a counter signal, or the E2E profile's nibble).
+  bool has_counter() const { return counter_.valid() || checksum_.kind == ChecksumKind::kE2eP01; }
   const RollingCounter& rolling() const { return rolling_; }
   const ChecksumConfig& checksum() const { return checksum_; }
 

@@ -38,5 +38,8 @@ RoadParams LoadRoad(const std::string& path);
 ScenarioParams LoadScenario(const std::string& path);
 /// Loads a rig file. @throws ConfigError likewise.
 RigParams LoadRig(const std::string& path);
+/// A CAN mapping file. Signal and field names are checked later, against the DBC and the LCM
+/// types (hil_bridge), with the lines recorded here.
+CanMapping LoadCanMapping(const std::string& path);
 
 }  // namespace sim_core

@@ -4,12 +4,56 @@
 /// are. Plain struct with defaults; LoadRig (config.h) reads it with the same rules as the other
 /// files (unknown keys rejected, ranges checked, FILE:LINE: KEY messages).
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sim_core/supervision.h"
 
 namespace sim_core {
+
+/// One DBC signal and the LCM field it is filled from (TX: a vehicle_state_t field) or written
+/// to (RX: an ecu_brake_t field). A field is "name" or "name[i]" for the per-wheel arrays.
+/// TX: signal = (abs ? |field| : field) * scale + offset, or, with `above`, 1 when that value is
+/// greater than `above` and 0 otherwise. RX: field = signal * scale + offset (booleans: > 0.5).
+struct CanSignalMap {
+  std::string signal;
+  std::string field;
+  double scale = 1.0;
+  double offset = 0.0;
+  bool absolute = false;
+  std::optional<double> above;
+  int line = 0;
+};
+
+/// How one DBC message is sent or received: its cycle, counter, checksum and signals.
+struct CanMessageMap {
+  std::string message;
+  bool tx = true;  ///< [[tx]] (rig to ECU) or [[rx]] (ECU to rig)
+  int line = 0;
+  /// TX cycle: the DBC's GenMsgCycleTime, every vehicle state, or cycle_s.
+  enum class Cycle { kDbc, kEveryFrame, kFixed } cycle = Cycle::kDbc;
+  double cycle_s = 0.0;  ///< kFixed only
+  /// RX: a message older than this is invalid; 0 = 10 cycles (the DBC's or cycle_s).
+  double timeout_s = 0.0;
+  std::string counter;  ///< the rolling counter's signal; empty = none (E2E: in the profile)
+  std::string checksum = "none";  ///< none, crc8_sae_j1850, e2e_p01, xor8, sum8
+  int checksum_byte = -1;         ///< -1 = the last byte of the payload
+  int checksum_length = 0;        ///< bytes covered including the checksum byte; 0 = all
+  // AUTOSAR E2E profile 1 (checksum = "e2e_p01").
+  int e2e_data_id = 0;
+  std::string e2e_data_id_mode = "both";  ///< both, alternating, low, nibble
+  int e2e_crc_offset_bits = -1;           ///< -1 = the last byte
+  int e2e_counter_offset_bits = 8;
+  int e2e_nibble_offset_bits = 12;
+  std::vector<CanSignalMap> signals;
+};
+
+/// A mapping file (rigs/dbc/*.map.toml): what the bridge sends and receives, beside its DBC.
+struct CanMapping {
+  std::string source_file;
+  std::vector<CanMessageMap> tx, rx;
+};
 
 struct RigParams {
   std::string name = "default";
@@ -52,7 +96,10 @@ struct RigParams {
   std::string can_iface = "vcan0";
   std::string can_dbc_file;  ///< resolved against the rig file's folder
   int can_bitrate_bps = 500000;
-  bool mock_ecu_abs = true;  ///< the mock ECU's ABS switch (rig ecu)
+  std::string can_mapping_file;  ///< the LCM <-> DBC mapping, resolved like can_dbc_file
+  bool mock_ecu_abs = true;      ///< the mock ECU's ABS switch (rig ecu, rig sim --mode fast)
+  bool can_raw = true;           ///< republish every bus frame on HILRIG_CAN_RAW_<IFACE>
+  int can_rt_priority = 0;       ///< SCHED_FIFO of rig bridge and rig ecu; 0 = normal
 };
 
 }  // namespace sim_core
