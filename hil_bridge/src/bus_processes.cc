@@ -513,10 +513,11 @@ void Bridge::LockstepStep() {
 void Bridge::RealtimeStep() {
   std::int64_t deadline = MonoNs() + 10'000'000;
   if (state_fresh_) {
-    double due = 1e18;
-    for (int k = 0; k < rig_.tx_count(); ++k)
-      if (!rig_.tx(k).every_frame) due = std::min(due, rig_.tx(k).next_s);
-    deadline = std::min<std::int64_t>(deadline, start_ + static_cast<std::int64_t>(due * 1e9));
+    for (int k = 0; k < rig_.tx_count(); ++k) {
+      if (rig_.tx(k).every_frame) continue;  // sent when a state comes, no deadline
+      const double due = std::min(rig_.tx(k).next_s, Now() + 0.01);
+      deadline = std::min<std::int64_t>(deadline, start_ + static_cast<std::int64_t>(due * 1e9));
+    }
   }
   WaitUntil(std::min(deadline, next_stats_));
   HandleLcm();

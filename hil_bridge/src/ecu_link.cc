@@ -41,7 +41,11 @@ bool Encoded(dbc::Status s) { return s == dbc::Status::kOk || s == dbc::Status::
 
 // Packs m.values, then the counter and checksum; advances the counter and the schedule (on a
 // fixed grid, so late calls do not stretch the cycle; more than a cycle late starts afresh).
-void Pack(LinkedMessage* m, double t_s, BusFrame* out) {
+// A value the DBC cannot carry (NaN, infinite) is not sent at all: false, counted as bad_value
+// on the sender, and the receiver's timeout takes over rather than a frame of zeros.
+bool Pack(LinkedMessage* m, double t_s, BusFrame* out) {
+  m->next_s += m->cycle_s;
+  if (m->next_s <= t_s + 1e-9) m->next_s = t_s + m->cycle_s;
   out->id = m->msg->id;
   out->extended = m->msg->extended;
   out->len = m->msg->length;
@@ -49,12 +53,12 @@ void Pack(LinkedMessage* m, double t_s, BusFrame* out) {
   std::fill(payload.begin(), payload.end(), std::uint8_t{0});
   if (!Encoded(m->msg->Encode(std::span<const double>(m->values.data(), m->msg->signal_count()),
                               payload))) {
-    ++m->rx.bad_value;  // counted on the sender: a value the DBC cannot carry
+    ++m->rx.bad_value;
+    return false;
   }
   m->protection.Apply(m->counter, payload);
   m->counter = m->protection.rolling().Next(m->counter);
-  m->next_s += m->cycle_s;
-  if (m->next_s <= t_s + 1e-9) m->next_s = t_s + m->cycle_s;
+  return true;
 }
 
 // The vehicle_state_t fields a TX signal can be filled from.
@@ -241,10 +245,10 @@ LinkedMessage LinkMessage(const dbc::Database& db, const sim_core::CanMessageMap
                             "); got \"" + map.counter + "\"");
     }
     const dbc::Signal& c = counter.signal();
-    if (c.is_signed || c.value_type != dbc::ValueType::kInteger || c.length > 32 ||
+    if (c.is_signed || c.value_type != dbc::ValueType::kInteger || c.length > 31 ||
         c.factor != 1.0 || c.offset != 0.0) {
       throw ConfigError(map_file, map.line, where + ".counter",
-                        "expected an unsigned integer signal of at most 32 bits with factor 1 and "
+                        "expected an unsigned integer signal of at most 31 bits with factor 1 and "
                         "offset 0 (" +
                             map.counter + " is not)");
     }
@@ -253,7 +257,9 @@ LinkedMessage LinkMessage(const dbc::Database& db, const sim_core::CanMessageMap
   if (cs.kind != checksum::ChecksumKind::kNone) {
     const int byte = map.checksum_byte >= 0 ? map.checksum_byte : len - 1;
     const int covered = map.checksum_length > 0 ? map.checksum_length : len;
-    if (byte >= len || covered > len || byte >= covered) {
+    // E2E places its CRC by crc_offset_bits (checked below); `byte` is for the other kinds.
+    if (covered > len ||
+        (cs.kind != checksum::ChecksumKind::kE2eP01 && (byte >= len || byte >= covered))) {
       throw ConfigError(map_file, map.line, where + ".checksum",
                         "expected the checksum byte (" + std::to_string(byte) +
                             ") inside the covered bytes (" + std::to_string(covered) + ") of the " +
@@ -269,7 +275,9 @@ LinkedMessage LinkMessage(const dbc::Database& db, const sim_core::CanMessageMap
       cs.e2e.counter_offset_bits = static_cast<std::uint16_t>(map.e2e_counter_offset_bits);
       cs.e2e.nibble_offset_bits = static_cast<std::uint16_t>(map.e2e_nibble_offset_bits);
       cs.e2e.data_length_bits = static_cast<std::uint16_t>(covered * 8);
-      if (cs.e2e.crc_offset_bits / 8 >= covered || cs.e2e.counter_offset_bits + 4 > covered * 8) {
+      if (cs.e2e.crc_offset_bits / 8 >= covered || cs.e2e.counter_offset_bits + 4 > covered * 8 ||
+          (cs.e2e.mode == checksum::DataIdMode::kNibble &&
+           cs.e2e.nibble_offset_bits + 4 > covered * 8)) {
         throw ConfigError(map_file, map.line, where + ".checksum",
                           "expected the E2E CRC and counter inside the " + std::to_string(covered) +
                               " covered bytes");
@@ -278,6 +286,12 @@ LinkedMessage LinkMessage(const dbc::Database& db, const sim_core::CanMessageMap
   }
   m.protection = checksum::MessageProtection(counter, cs, rolling);
 
+  if (m.msg->signal_count() > m.values.size()) {
+    throw ConfigError(map_file, map.line, where,
+                      "the DBC gives " + map.message + " " + std::to_string(m.msg->signal_count()) +
+                          " signals; at most 64 are supported");
+  }
+  m.max_counter_jump = static_cast<std::uint32_t>(map.max_counter_jump);
   // Start values for the signals nobody maps (GenSigStartValue, else 0).
   for (std::size_t k = 0; k < m.msg->signal_count(); ++k) {
     const dbc::Signal& sig = m.msg->signals()[k];
@@ -361,7 +375,8 @@ bool ReceiveChecked(LinkedMessage* m, std::span<const std::uint8_t> payload, dou
   // sequence (its ReadCounter is always 0).
   const bool recent = m->fresh(t_s);
   if (m->has_counter && recent && m->protection.has_counter() &&
-      m->protection.rolling().Delta(m->counter, c) != 1) {
+      (m->protection.rolling().Delta(m->counter, c) == 0 ||
+       m->protection.rolling().Delta(m->counter, c) > m->max_counter_jump)) {
     ++m->rx.bad_counter;
     m->counter = c;  // resynchronise on the next one
     return false;
@@ -430,7 +445,7 @@ int RigSide::Transmit(double t_s, const hilrig::vehicle_state_t& s, bool new_sta
       if (ls.has_above) v = v > ls.above ? 1.0 : 0.0;
       m.values[ls.index] = v;
     }
-    Pack(&m, t_s, &out[n++]);
+    if (Pack(&m, t_s, &out[n])) ++n;
   }
   sent_ += n;
   return n;
@@ -485,7 +500,8 @@ void RigSide::Fill(double t_s, hilrig::ecu_brake_t* out) const {
   for (int i = 0; i < 4; ++i) {
     const bool valid = pressure_msg_[i] >= 0 && rx_[pressure_msg_[i]].fresh(t_s);
     out->pressure_bar[i] = pressure_bar_[i];
-    out->pressure_valid[i] = valid;
+    out->pressure_valid[i] = valid && !(status_msg_ >= 0 && rx_[status_msg_].fresh(t_s) &&
+                                        fault_code_ != 0);  // FAULT: not to be used
     out->abs_active[i] = abs_active_[i];
     all = all && valid;
     any = any || valid;
@@ -572,7 +588,7 @@ int MockEcu::Transmit(double t_s, BusFrame* out) {
   int n = 0;
   if (t_s + 1e-9 >= pressures_.next_s) {
     for (int i = 0; i < 4; ++i) pressures_.values[p_index_[i]] = hu_.wheel_pressure_bar(i);
-    Pack(&pressures_, t_s, &out[n++]);
+    if (Pack(&pressures_, t_s, &out[n])) ++n;
   }
   if (t_s + 1e-9 >= status_.next_s) {
     const AbsOutput& ao = abs_.output();
@@ -585,7 +601,7 @@ int MockEcu::Transmit(double t_s, BusFrame* out) {
     status_.values[state_index_] = ao.status.faults ? 4.0 : (abs_.enabled() ? 1.0 : 3.0);
     status_.values[cycles_index_] = static_cast<double>(cycles % 256);
     status_.values[vref_index_] = std::min(127.0, ao.reference_speed_mps * kKmhPerMps);
-    Pack(&status_, t_s, &out[n++]);
+    if (Pack(&status_, t_s, &out[n])) ++n;
   }
   return n;
 }

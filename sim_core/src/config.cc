@@ -874,11 +874,12 @@ CanMessageMap ReadCanMessage(Table& t, bool tx) {
     m.timeout_s = t.OptNumber("timeout_s", Positive(60.0)).value_or(0.0);
   }
   m.counter = t.OptString("counter").value_or("");
+  m.max_counter_jump = t.OptInteger("max_counter_jump", 1, 14).value_or(m.max_counter_jump);
   Table cs = t.Sub("checksum", false);
   if (cs.present()) {
     static const std::vector<std::string_view> kKinds = {"none", "crc8_sae_j1850", "e2e_p01",
                                                          "xor8", "sum8"};
-    m.checksum = std::string(kKinds[*cs.OptChoice("kind", kKinds, true)]);
+    m.checksum = std::string(kKinds[cs.OptChoice("kind", kKinds, true).value_or(0)]);
     m.checksum_byte = cs.OptInteger("byte", 0, 63).value_or(-1);
     m.checksum_length = cs.OptInteger("length", 1, 64).value_or(0);
     if (m.checksum == "e2e_p01") {

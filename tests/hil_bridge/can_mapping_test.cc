@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <limits>
 #include <string>
 
 #include "hil_bridge/checksum.h"
@@ -148,6 +149,23 @@ TEST(RigTransmit, WheelSpeedsFrameByHand) {
     EXPECT_EQ(f.data[7], checksum::Crc8SaeJ1850(std::span<const std::uint8_t>(f.data.data(), 7)));
     EXPECT_EQ(f.data[7], k == 0 ? 0x54 : 0x49);
   }
+}
+
+// A value the DBC cannot carry is not sent as a frame of zeros with a valid CRC: the frame is
+// left out (counted), and the counter does not advance, so the receiver sees a gap.
+TEST(RigTransmit, ANonFiniteValueSendsNoFrame) {
+  RigSide dut(Db(), Shipped());
+  hilrig::vehicle_state_t s{};
+  s.wheel_speed_mps[0] = std::numeric_limits<double>::quiet_NaN();
+  BusFrame out[RigSide::kMaxMessages];
+  const int n = dut.Transmit(0.0, s, true, out);
+  ASSERT_EQ(n, 1);
+  EXPECT_EQ(out[0].id, kBrakeDemandId);
+  EXPECT_EQ(dut.tx(0).rx.bad_value, 1);
+  s.wheel_speed_mps[0] = 10.0;
+  ASSERT_GE(dut.Transmit(0.005, s, true, out), 1);
+  EXPECT_EQ(out[0].id, kWheelSpeedsId);
+  EXPECT_EQ(out[0].data[6], 0) << "the counter of the frame left out was not used";
 }
 
 // Transmit every 1 ms for 100 ms (t = 0 .. 0.099): DBC cycles 5 ms and 10 ms give 20 and 10.
@@ -383,6 +401,9 @@ TEST_F(RigFill, FaultWithAFaultCode) {
   EXPECT_EQ(b.status, hilrig::ecu_brake_t::FAULT);
   EXPECT_EQ(b.fault_code, 0x1234);
   EXPECT_TRUE(b.status_valid);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_FALSE(b.pressure_valid[i]) << "ecu_brake_t.lcm: FAULT, pressures must not be used";
+  }
 }
 
 // ------------------------------------------------------------------------ bad mapping files
@@ -575,6 +596,12 @@ TEST(BadMapping, UnknownKeyInASignalTable) {
   EXPECT_REFUSED(r, 5, "unknown key");
   EXPECT_THAT(r.what, HasSubstr("factor"));
   EXPECT_THAT(r.what, HasSubstr("scale"));  // the accepted keys are listed
+}
+
+TEST(BadMapping, ChecksumWithoutAKind) {
+  const Refusal r = LoadRefusal(Tx("WHEEL_SPEEDS", "WheelSpeeds_Counter", "{ byte = 7 }"));
+  EXPECT_REFUSED(r, 5, "missing");
+  EXPECT_THAT(r.what, HasSubstr("checksum.kind"));
 }
 
 TEST(BadMapping, E2eWithACounterSignal) {

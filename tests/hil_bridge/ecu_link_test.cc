@@ -69,11 +69,15 @@ TEST_F(RigReceive, BadChecksumCounterOrLengthIsRefusedWhole) {
   short_frame.len = 7;
   rig_.Receive(short_frame, 0.020);
   EXPECT_EQ(rig_.frames_rejected(), 3) << "wrong length";
-  rig_.Receive(PressureFrame(ecu_, 0.025),
-               0.025);  // counter 5 after 3: the short frame's 4 is gone
-  EXPECT_EQ(rig_.frames_rejected(), 4);
-  rig_.Receive(PressureFrame(ecu_, 0.030), 0.030);
+  // Counter 5 after 3: the short frame's 4 is lost, a jump of 2, which the mapping's
+  // max_counter_jump (default 2, AUTOSAR's MaxDeltaCounter) still takes.
+  rig_.Receive(PressureFrame(ecu_, 0.025), 0.025);
+  EXPECT_EQ(rig_.frames_rejected(), 3);
   EXPECT_EQ(rig_.frames_received(), 2) << "the sequence resumes on the counter after a refusal";
+  const BusFrame repeat = PressureFrame(ecu_, 0.030);
+  rig_.Receive(repeat, 0.030);
+  rig_.Receive(repeat, 0.031);
+  EXPECT_EQ(rig_.frames_rejected(), 4) << "a repeated counter";
 }
 
 struct Stop {

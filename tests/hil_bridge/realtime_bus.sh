@@ -23,7 +23,12 @@ URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 WORK=$(mktemp -d)
 PIDS=()
 cleanup() {
-  for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill -CONT "$p" 2>/dev/null; kill "$p" 2>/dev/null || true; done
+  local p
+  for p in "${PIDS[@]:-}"; do
+    [ -n "$p" ] || continue
+    kill -CONT "$p" 2>/dev/null || true
+    kill "$p" 2>/dev/null || true
+  done
   wait 2>/dev/null || true
 }
 trap cleanup EXIT
@@ -50,9 +55,9 @@ sleep 2
 timeout 3 candump -L vcan0,1A0:7FF,1A4:7FF > "$WORK/candump.log" || true
 for spec in "1A0 5" "1A4 10"; do
   set -- $spec
-  grep " $1#" "$WORK/candump.log" | tr -d '()' \
+  { grep " $1#" "$WORK/candump.log" || true; } | tr -d '()' \
     | awk '{ t = $1 * 1000; if (n++) print t - last; last = t }' | sort -n > "$WORK/periods_$1"
-  span=$(grep " $1#" "$WORK/candump.log" | tr -d '()' \
+  span=$({ grep " $1#" "$WORK/candump.log" || true; } | tr -d '()' \
     | awk 'NR == 1 { a = $1 } { b = $1 } END { printf "%.1f", (b - a) * 1000 }')
   awk -v id="$1" -v cyc="$2" -v span="$span" '
     { d[++m] = $1 }
@@ -106,7 +111,7 @@ short="220#$(echo "${f4#*#}" | cut -c1-14)"  # 7 bytes
 } > "$WORK/inject.log"
 cat "$WORK/inject.log"
 date +%s%6N > "$WORK/inject_at"
-canplayer -I "$WORK/inject.log"
+canplayer -I "$WORK/inject.log" || fail "canplayer"
 sleep 1
 kill -CONT "$ECU"
 

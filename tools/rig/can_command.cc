@@ -1,8 +1,10 @@
 // `rig can encode` and `rig can decode`: frames of the rig's DBC by hand, with the counters and
 // checksums its mapping file gives them, in the text candump and cansend use (ID#HEXDATA).
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -52,11 +54,7 @@ Link Load(const std::string& rig_path, std::string dbc, std::string map) {
     if (map.empty()) map = rig.can_mapping_file;
   }
   if (dbc.empty()) throw UsageError("expected --rig FILE or --dbc FILE");
-  if (map.empty()) {
-    std::string m = dbc;
-    const auto dot = m.rfind('.');
-    map = (dot == std::string::npos ? m : m.substr(0, dot)) + ".map.toml";
-  }
+  if (map.empty()) map = std::filesystem::path(dbc).replace_extension(".map.toml").string();
   Link l{hilrig::dbc::LoadDbcFile(dbc), sim_core::LoadCanMapping(map), {}};
   for (const auto* side : {&l.map.tx, &l.map.rx}) {
     for (const sim_core::CanMessageMap& m : *side) {
@@ -168,9 +166,8 @@ int Decode(const Link& l, const std::string& path, std::ostream& out, std::ostre
       continue;
     }
     std::vector<double> v(m->signal_count());
-    std::vector<char> valid_storage(m->signal_count());
-    bool valid[64] = {};
-    m->Decode(data, v, std::span<bool>(valid, m->signal_count()));
+    std::unique_ptr<bool[]> valid(new bool[m->signal_count()]());
+    m->Decode(data, v, std::span<bool>(valid.get(), m->signal_count()));
     for (std::size_t k = 0; k < m->signal_count(); ++k) {
       if (!valid[k]) continue;
       out << " " << m->signals()[k].name << "=" << v[k];

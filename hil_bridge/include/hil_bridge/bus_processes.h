@@ -13,7 +13,8 @@
 ///   In lockstep it is the core's peer, on sim time: it answers a frame once the ECU has answered
 ///   the wheel speeds sent for it, so the three processes run deterministically at whatever
 ///   speed the machine allows. Either way every frame on the bus is republished on
-///   HILRIG_CAN_RAW_<IFACE> and the bus statistics on HILRIG_CAN_STATS_<IFACE>.
+///   HILRIG_CAN_RAW_<IFACE> (unless raw_frames is off) and the bus statistics on
+///   HILRIG_CAN_STATS_<IFACE>.
 
 #include <atomic>
 #include <cstdint>

@@ -88,12 +88,13 @@ struct LinkedMessage {
   checksum::MessageProtection protection;
   bool every_frame = false;  ///< TX: sent with every vehicle state rather than on a cycle
   double cycle_s = 0.01;
-  double timeout_s = 0.1;     ///< RX: older than this it is invalid
-  double next_s = 0.0;        ///< TX: next send time
-  std::uint32_t counter = 0;  ///< TX: next counter; RX: last counter
-  bool has_counter = false;   ///< RX: a counter was seen
-  double last_rx_s = -1.0;    ///< RX: time of the last valid frame
-  bool was_fresh = false;     ///< RX: for counting timeouts
+  double timeout_s = 0.1;              ///< RX: older than this it is invalid
+  double next_s = 0.0;                 ///< TX: next send time
+  std::uint32_t counter = 0;           ///< TX: next counter; RX: last counter
+  bool has_counter = false;            ///< RX: a counter was seen
+  std::uint32_t max_counter_jump = 2;  ///< RX: a counter may advance by 1 .. this (lost frames)
+  double last_rx_s = -1.0;             ///< RX: time of the last valid frame
+  bool was_fresh = false;              ///< RX: for counting timeouts
   RxCounters rx;
   std::array<double, 64> values{};
   std::array<bool, 64> valid{};

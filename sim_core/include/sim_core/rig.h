@@ -34,9 +34,12 @@ struct CanMessageMap {
   /// TX cycle: the DBC's GenMsgCycleTime, every vehicle state, or cycle_s.
   enum class Cycle { kDbc, kEveryFrame, kFixed } cycle = Cycle::kDbc;
   double cycle_s = 0.0;  ///< kFixed only
-  /// RX: a message older than this is invalid; 0 = 10 cycles (the DBC's or cycle_s).
+  /// RX: a message older than this is invalid; 0 = 10 of the DBC's cycles.
   double timeout_s = 0.0;
   std::string counter;  ///< the rolling counter's signal; empty = none (E2E: in the profile)
+  /// Received: a counter may advance by 1 up to this (frames lost in between, AUTOSAR's
+  /// MaxDeltaCounter); a repeat or a larger jump refuses the frame.
+  int max_counter_jump = 2;
   std::string checksum = "none";  ///< none, crc8_sae_j1850, e2e_p01, xor8, sum8
   int checksum_byte = -1;         ///< -1 = the last byte of the payload
   int checksum_length = 0;        ///< bytes covered including the checksum byte; 0 = all
