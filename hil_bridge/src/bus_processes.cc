@@ -132,7 +132,7 @@ int RunMockEcuProcess(const BusProcessOptions& opt, const std::atomic<bool>& sto
   ApplyPriority(opt, "rig ecu", out);
   const double period = ws->cycle_time_ms.value_or(5.0) / 1000.0;
   double t = 0.0;
-  std::int64_t cycles = 0, sent = 0, send_failures = 0;
+  std::int64_t cycles = 0, sent = 0, send_failures = 0, stale_frames = 0;
   const std::int64_t start = MonoNs();
   std::int64_t last_traffic = start;
   hil_bridge::CanFrame f;
@@ -149,6 +149,13 @@ int RunMockEcuProcess(const BusProcessOptions& opt, const std::atomic<bool>& sto
     if (st != hil_bridge::RecvStatus::kFrame) continue;
     last_traffic = MonoNs();
     const BusFrame b = FromCan(f);
+    // A frame that waited in the socket for more than 3 cycles (this process was stopped or
+    // starved) is history: an ECU acts on its sensors' present, so it neither runs a control
+    // period nor answers for it, and the bus sees no burst of stale answers.
+    if (ts > 0 && WallUs() * 1000 - ts > static_cast<std::int64_t>(3 * period * 1e9)) {
+      ++stale_frames;
+      continue;
+    }
     ecu.Receive(b, t);
     if (b.id != ws->id) continue;
     // One control period per wheel-speed frame: the controller once, the hydraulics in 1 ms.
@@ -161,8 +168,8 @@ int RunMockEcuProcess(const BusProcessOptions& opt, const std::atomic<bool>& sto
   }
   out << "mock ECU on " << opt.iface << ": ABS " << (opt.abs_enabled ? "on" : "off") << ", "
       << cycles << " control periods, frames sent " << sent << " (" << send_failures
-      << " failed), rejected " << ecu.frames_rejected() << ", bus "
-      << ToString(sock.bus_state().state) << "\n";
+      << " failed), rejected " << ecu.frames_rejected() << ", stale frames skipped " << stale_frames
+      << ", bus " << ToString(sock.bus_state().state) << "\n";
   return 0;
 }
 
@@ -190,6 +197,10 @@ class Bridge {
       tx_ids_[k] = rig_.tx(k).msg->id;
       // Lockstep: the mock ECU runs one control period per WHEEL_SPEEDS frame and answers it.
       if (k == 0 || rig_.tx(k).msg->name == "WHEEL_SPEEDS") clock_id_ = tx_ids_[k];
+    }
+    for (int k = 0; k < rig_.rx_count(); ++k) {
+      if (rig_.carries_pressures(rig_.rx(k).msg->id))
+        pressure_cycle_s_ = std::min(pressure_cycle_s_, rig_.rx(k).cycle_s);
     }
     start_ = MonoNs();
     stats_.iface = opt.iface;
@@ -453,7 +464,7 @@ class Bridge {
   std::int64_t window_bits_ = 0, window_frames_ = 0;
   std::int64_t states_seen_ = 0, bad_states_ = 0, published_ = 0, ecu_timeouts_ = 0;
   std::int64_t last_frame_ = -1, last_pressure_rx_us_ = 0;
-  double last_t_ = 0.0, next_off_s_ = 0.0;
+  double last_t_ = 0.0, next_off_s_ = 0.0, pressure_cycle_s_ = 0.1;
   bool state_fresh_ = false, ever_state_ = false, ecu_lost_ = false, ever_pressures_ = false,
        done_ = false;
   hil_bridge::CanBusState::State last_bus_state_ = hil_bridge::CanBusState::State::kErrorActive;
@@ -556,8 +567,10 @@ void Bridge::RealtimeStep() {
   if (pressures) {
     PublishPressures(last_frame_, t);
   } else if (ecu_lost_ && t >= next_off_s_) {
-    PublishPressures(last_frame_, t);  // OFF, pressures invalid: the core uses base brakes
-    next_off_s_ = t + 0.1;
+    // OFF, pressures invalid, at the pressures' own cycle: the core uses base brakes and sees
+    // the bridge alive.
+    PublishPressures(last_frame_, t);
+    next_off_s_ = t + pressure_cycle_s_;
   }
   MaybeStats();
   if (states_seen_ > 0 && state_age > opt_.idle_exit_s) done_ = true;

@@ -125,7 +125,9 @@ sleep 0.3
 kill -INT "$LOGGER"; wait "$LOGGER" || true
 cat "$WORK/sim.out" "$WORK/bridge.out" "$WORK/ecu.out"
 "$BIN/bus_log" "$WORK/run.lcmlog" > "$WORK/log.txt" || fail "bus_log"
-echo "log: $(wc -l < "$WORK/log.txt") lines"
+echo "log: $(wc -l < "$WORK/log.txt") lines; events:"
+grep "^EVENT" "$WORK/log.txt" | grep -v can_bus_state | head -40
+echo "marks: stop $(cat "$WORK/stop_at") cont $(cat "$WORK/cont_at") inject $(cat "$WORK/inject_at")"
 
 # 2. Flood: the stats windows inside the flood against those before it.
 awk -v a="$(cat "$WORK/flood_start")" -v b="$(cat "$WORK/flood_end")" '
@@ -142,27 +144,35 @@ awk -v a="$(cat "$WORK/flood_start")" -v b="$(cat "$WORK/flood_end")" '
 
 # 3. Silent ECU: last pressure frame before the stop, the bridge's report, the core's fallback,
 # the first frame after SIGCONT, the core taking it back.
-awk -v stop="$(cat "$WORK/stop_at")" -v cont="$(cat "$WORK/cont_at")" '
-  $1 == "RAW" && $3 == "220" && $2 < stop + 200000 { last_rx = $2 }
-  $1 == "RAW" && $3 == "220" && $2 > cont - 100000 && !back_rx && $2 > last_rx + 500000 { back_rx = $2 }
-  $1 == "EVENT" && $4 == "ecu_timeout" && $2 > stop && $2 < cont && !timeout_ev { timeout_ev = $2 }
-  $1 == "ECU" && $2 > stop && $2 < cont && $4 == "0000" && !off { off = $2 }
-  $1 == "STATE" && $2 > stop && $2 < cont + 500000 && $5 == 0 && !fallback { fallback = $2 }
-  $1 == "STATE" && fallback && back_rx && $2 > back_rx && $5 == 1 && !recovered { recovered = $2 }
-  $1 == "EVENT" && $4 == "ecu_fresh" && $2 > cont - 100000 && !fresh_ev { fresh_ev = $2 }
+# The gap is found in the log itself (the first pause of more than 0.5 s in the ECU's pressure
+# frames after the stop mark): the marks of `date` lag in the loaded VM.
+awk -v stop="$(cat "$WORK/stop_at")" '
+  NR == FNR { if ($1 == "RAW" && $3 == "220" && $2 > stop - 500000 && !back_rx) {
+                if (prev && $2 - prev > 500000) { last_rx = prev; back_rx = $2 }
+                prev = $2
+              }
+              next }
+  $1 == "EVENT" && $4 == "ecu_timeout" && last_rx && $2 > last_rx && !timeout_ev { timeout_ev = $2 }
+  $1 == "ECU" && last_rx && $2 > last_rx && $4 == "0000" && !off { off = $2 }
+  $1 == "STATE" && last_rx && $2 > last_rx && $5 == 0 && !fallback { fallback = $2 }
+  $1 == "STATE" && back_rx && $2 > back_rx && $5 == 1 && !recovered { recovered = $2 }
+  $1 == "EVENT" && $4 == "ecu_fresh" && $3 == "hil_bridge" && back_rx && $2 >= back_rx && !fresh_ev { fresh_ev = $2 }
+  $1 == "EVENT" && $3 == "sim_core" && $4 == "ecu_stale" && last_rx && $2 > last_rx && (!back_rx || $2 < back_rx) { core_stale++ }
   END {
     if (!last_rx || !timeout_ev || !off || !fallback || !back_rx || !recovered || !fresh_ev) {
       print "silent ECU: missing", last_rx, timeout_ev, off, fallback, back_rx, recovered, fresh_ev
       exit 1
     }
-    printf "silent ECU: after the last pressure frame: bridge ecu_timeout %.1f ms, pressures invalid on LCM %.1f ms, core on base brakes %.1f ms (timeout 50 ms)\n",
-      (timeout_ev - last_rx) / 1000, (off - last_rx) / 1000, (fallback - last_rx) / 1000
+    printf "silent ECU: %.0f ms without pressure frames; after the last one: bridge ecu_timeout %.1f ms, pressures invalid on LCM %.1f ms, core on base brakes %.1f ms (timeout 50 ms); core ecu_stale events %d\n",
+      (back_rx - last_rx) / 1000, (timeout_ev - last_rx) / 1000, (off - last_rx) / 1000,
+      (fallback - last_rx) / 1000, core_stale
     printf "silent ECU: after the first frame back: core uses the ECU again %.1f ms, bridge ecu_fresh %.1f ms\n",
       (recovered - back_rx) / 1000, (fresh_ev - back_rx) / 1000
     if (timeout_ev - last_rx < 45000 || timeout_ev - last_rx > 150000) exit 1
     if (fallback - last_rx > 250000) exit 1
     if (recovered - back_rx > 250000 || fresh_ev - back_rx > 250000) exit 1
-  }' "$WORK/log.txt" || fail "silent ECU fallback and recovery"
+    if (core_stale != 1) { print "the core should say ecu_stale once per silence"; exit 1 }
+  }' "$WORK/log.txt" "$WORK/log.txt" || fail "silent ECU fallback and recovery"
 
 # 4. Injection: the decoded pressures, and the rejections by kind.
 awk -v at="$(cat "$WORK/inject_at")" '

@@ -369,6 +369,7 @@ struct CoreProcess::Impl {
     DriverInputGuard guard(rig.driver_fallback);
     ChannelSupervisor sup_driver(rig.driver_period_s, rig.driver_timeout_s);
     ChannelSupervisor sup_ecu(rig.ecu_period_s, rig.ecu_timeout_s);
+    bool ecu_used = false;  // the ECU's pressures were used in the last frame
     SpineTable spine(sc.integration.frame_period_s, rig.spine_observer_pole);
     rt::FrameStats stats;
     hilrig::vehicle_state_t msg;
@@ -455,19 +456,23 @@ struct CoreProcess::Impl {
       }
       bool abs_available = false;
       if (rig.ecu) {
-        const auto tr = sup_ecu.Update(t);
-        if (tr == ChannelSupervisor::Transition::kBecameStale) {
-          Event(
-              1, frame, utime, "ecu_stale",
-              "ECU pressures stale: base brakes (master cylinder at every wheel), ABS unavailable");
-        } else if (tr == ChannelSupervisor::Transition::kBecameFresh) {
-          Event(0, frame, utime, "ecu_fresh", "ECU pressures fresh: ECU brakes taken back");
-        }
+        sup_ecu.Update(t);
         // The ECU's brakes are used while its messages are fresh and say their pressures are
-        // valid (a bridge that lost the ECU keeps publishing, with pressure_valid false).
+        // valid (a bridge that lost the ECU keeps publishing, with pressure_valid false); the
+        // events follow that, not the bare arrival of messages.
         bool any_valid = false;
         for (int i = 0; i < kNumCorners; ++i) any_valid = any_valid || es.valid[i];
         abs_available = sup_ecu.fresh() && any_valid;
+        if (ecu_used && !abs_available) {
+          Event(1, frame, utime, "ecu_stale",
+                sup_ecu.fresh() ? "ECU pressures invalid (the bridge says so): base brakes "
+                                  "(master cylinder at every wheel), ABS unavailable"
+                                : "ECU pressures stale: base brakes (master cylinder at every "
+                                  "wheel), ABS unavailable");
+        } else if (!ecu_used && abs_available) {
+          Event(0, frame, utime, "ecu_fresh", "ECU pressures fresh: ECU brakes taken back");
+        }
+        ecu_used = abs_available;
       }
       heartbeat_status.store(static_cast<std::int8_t>(lcm_driver && !sup_driver.fresh() ? 2
                                                       : rig.ecu && !abs_available       ? 1
