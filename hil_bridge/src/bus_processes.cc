@@ -132,7 +132,7 @@ int RunMockEcuProcess(const BusProcessOptions& opt, const std::atomic<bool>& sto
   ApplyPriority(opt, "rig ecu", out);
   const double period = ws->cycle_time_ms.value_or(5.0) / 1000.0;
   double t = 0.0;
-  std::int64_t cycles = 0, sent = 0, send_failures = 0, stale_frames = 0;
+  std::int64_t cycles = 0, sent = 0, send_failures = 0;
   const std::int64_t start = MonoNs();
   std::int64_t last_traffic = start;
   hil_bridge::CanFrame f;
@@ -149,13 +149,6 @@ int RunMockEcuProcess(const BusProcessOptions& opt, const std::atomic<bool>& sto
     if (st != hil_bridge::RecvStatus::kFrame) continue;
     last_traffic = MonoNs();
     const BusFrame b = FromCan(f);
-    // A frame that waited in the socket for more than 3 cycles (this process was stopped or
-    // starved) is history: an ECU acts on its sensors' present, so it neither runs a control
-    // period nor answers for it, and the bus sees no burst of stale answers.
-    if (ts > 0 && WallUs() * 1000 - ts > static_cast<std::int64_t>(3 * period * 1e9)) {
-      ++stale_frames;
-      continue;
-    }
     ecu.Receive(b, t);
     if (b.id != ws->id) continue;
     // One control period per wheel-speed frame: the controller once, the hydraulics in 1 ms.
@@ -168,8 +161,8 @@ int RunMockEcuProcess(const BusProcessOptions& opt, const std::atomic<bool>& sto
   }
   out << "mock ECU on " << opt.iface << ": ABS " << (opt.abs_enabled ? "on" : "off") << ", "
       << cycles << " control periods, frames sent " << sent << " (" << send_failures
-      << " failed), rejected " << ecu.frames_rejected() << ", stale frames skipped " << stale_frames
-      << ", bus " << ToString(sock.bus_state().state) << "\n";
+      << " failed), rejected " << ecu.frames_rejected() << ", bus "
+      << ToString(sock.bus_state().state) << "\n";
   return 0;
 }
 
