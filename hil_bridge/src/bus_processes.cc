@@ -132,37 +132,61 @@ int RunMockEcuProcess(const BusProcessOptions& opt, const std::atomic<bool>& sto
   ApplyPriority(opt, "rig ecu", out);
   const double period = ws->cycle_time_ms.value_or(5.0) / 1000.0;
   double t = 0.0;
-  std::int64_t cycles = 0, sent = 0, send_failures = 0;
+  std::int64_t cycles = 0, sent = 0, send_failures = 0, backlog_skipped = 0;
   const std::int64_t start = MonoNs();
   std::int64_t last_traffic = start;
-  hil_bridge::CanFrame f;
-  std::int64_t ts = 0;
+  // Frames are taken in batches of what is queued. Within a batch, a WHEEL_SPEEDS frame that
+  // waited more than 3 cycles with a newer WHEEL_SPEEDS behind it is a backlog (this process
+  // was stopped or starved): an ECU acts on its sensors' present, so it skips to the newest one
+  // rather than answering every stale frame in a burst. In lockstep only one is ever queued, so
+  // every frame is answered however late.
+  constexpr int kBatch = 64;
+  std::array<hil_bridge::CanFrame, kBatch> batch;
+  std::array<std::int64_t, kBatch> batch_ts{};
   BusFrame txf[2];
+  const std::int64_t stale_ns = static_cast<std::int64_t>(3 * period * 1e9);
   while (!stop.load() && SecondsSince(start) < opt.seconds) {
-    const hil_bridge::RecvStatus st = sock.Receive(&f, &ts);
-    if (st == hil_bridge::RecvStatus::kNone) {
+    int n_batch = 0;
+    while (n_batch < kBatch) {
+      const hil_bridge::RecvStatus st = sock.Receive(&batch[n_batch], &batch_ts[n_batch]);
+      if (st == hil_bridge::RecvStatus::kFrame) {
+        ++n_batch;
+      } else if (st != hil_bridge::RecvStatus::kErrorFrame) {
+        break;
+      }
+    }
+    if (n_batch == 0) {
       if (cycles > 0 && SecondsSince(last_traffic) > opt.idle_exit_s) break;
       pollfd pfd{sock.fd(), POLLIN, 0};
       poll(&pfd, 1, 50);  // until a frame comes (or 50 ms, to see stop and the idle limit)
       continue;
     }
-    if (st != hil_bridge::RecvStatus::kFrame) continue;
     last_traffic = MonoNs();
-    const BusFrame b = FromCan(f);
-    ecu.Receive(b, t);
-    if (b.id != ws->id) continue;
-    // One control period per wheel-speed frame: the controller once, the hydraulics in 1 ms.
-    const int sub = std::max(1, static_cast<int>(std::lround(period / 0.001)));
-    for (int k = 0; k < sub; ++k) ecu.Step(t + k * (period / sub), period / sub);
-    t += period;
-    ++cycles;
-    const int n = ecu.Transmit(t - period, txf);
-    for (int i = 0; i < n; ++i) (SendFrame(sock, txf[i]) ? sent : send_failures)++;
+    int last_ws = -1;
+    for (int k = 0; k < n_batch; ++k)
+      if (batch[k].id == ws->id) last_ws = k;
+    const std::int64_t now_ns = WallUs() * 1000;
+    for (int k = 0; k < n_batch; ++k) {
+      const BusFrame b = FromCan(batch[k]);
+      if (b.id == ws->id && k != last_ws && batch_ts[k] > 0 && now_ns - batch_ts[k] > stale_ns) {
+        ++backlog_skipped;
+        continue;
+      }
+      ecu.Receive(b, t);
+      if (b.id != ws->id) continue;
+      // One control period per wheel-speed frame: the controller once, the hydraulics in 1 ms.
+      const int sub = std::max(1, static_cast<int>(std::lround(period / 0.001)));
+      for (int j = 0; j < sub; ++j) ecu.Step(t + j * (period / sub), period / sub);
+      t += period;
+      ++cycles;
+      const int n = ecu.Transmit(t - period, txf);
+      for (int i = 0; i < n; ++i) (SendFrame(sock, txf[i]) ? sent : send_failures)++;
+    }
   }
   out << "mock ECU on " << opt.iface << ": ABS " << (opt.abs_enabled ? "on" : "off") << ", "
       << cycles << " control periods, frames sent " << sent << " (" << send_failures
-      << " failed), rejected " << ecu.frames_rejected() << ", bus "
-      << ToString(sock.bus_state().state) << "\n";
+      << " failed), rejected " << ecu.frames_rejected() << ", stale backlog frames skipped "
+      << backlog_skipped << ", bus " << ToString(sock.bus_state().state) << "\n";
   return 0;
 }
 

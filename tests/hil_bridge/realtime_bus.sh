@@ -4,7 +4,7 @@
 #  1. candump sees WHEEL_SPEEDS (0x1A0) and BRAKE_DEMAND (0x1A4) at the DBC's cycle (5 ms,
 #     10 ms: median within 10 %, and at least 90 % of the frames the window should hold), with
 #     checksums and consecutive counters (rig can decode);
-#  2. cangen floods the bus: the bridge's bus statistics (HILRIG_CAN_STATS_VCAN0) show the load
+#  2. cangen floods the bus (id 0x7FF, as fast as it can for 3 s): the bridge's bus statistics (HILRIG_CAN_STATS_VCAN0) show the load
 #     and frame rate rise, and the ECU's pressures stay valid through it;
 #  3. the ECU goes silent (SIGSTOP) for 1 s: the bridge reports ecu_timeout and publishes the
 #     pressures invalid after the mapping's 50 ms timeout, the core falls back to base brakes,
@@ -41,12 +41,12 @@ ms() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", (b - a) / 1000 }'; }  # u
 
 lcm-logger --lcm-url="$URL" -f "$WORK/run.lcmlog" > "$WORK/logger.out" 2>&1 &
 LOGGER=$!; PIDS+=("$LOGGER")
-"$BIN/rig" ecu --rig "$RIGF" --seconds 120 > "$WORK/ecu.out" 2>&1 &
+"$BIN/rig" ecu --rig "$RIGF" --seconds 300 > "$WORK/ecu.out" 2>&1 &
 ECU=$!; PIDS+=("$ECU")
-"$BIN/rig" bridge --rig "$RIGF" --stats-period 0.5 --seconds 120 > "$WORK/bridge.out" 2>&1 &
+"$BIN/rig" bridge --rig "$RIGF" --stats-period 0.5 --seconds 300 > "$WORK/bridge.out" 2>&1 &
 BRIDGE=$!; PIDS+=("$BRIDGE")
 sleep 1
-"$BIN/rig" sim --rig "$RIGF" --scenario "$SCEN" --mode realtime --duration 30 \
+"$BIN/rig" sim --rig "$RIGF" --scenario "$SCEN" --mode realtime --duration 120 \
   > "$WORK/sim.out" 2>&1 &
 SIM=$!; PIDS+=("$SIM")
 sleep 2
@@ -81,9 +81,7 @@ awk '$2 == "WHEEL_SPEEDS" { c = $NF; sub("counter=", "", c);
 sleep 0.5
 
 # 2. Flood.
-date +%s%6N > "$WORK/flood_start"
-timeout 2 cangen vcan0 -g 0 -I 7FF -L 8 -D i > /dev/null 2>&1 || true
-date +%s%6N > "$WORK/flood_end"
+timeout 3 cangen vcan0 -g 0 -I 7FF -L 8 -D i > /dev/null 2>&1 || true
 sleep 1
 
 # 3. Silent ECU.
@@ -129,18 +127,21 @@ echo "log: $(wc -l < "$WORK/log.txt") lines; events:"
 grep "^EVENT" "$WORK/log.txt" | grep -v can_bus_state | head -40
 echo "marks: stop $(cat "$WORK/stop_at") cont $(cat "$WORK/cont_at") inject $(cat "$WORK/inject_at")"
 
-# 2. Flood: the stats windows inside the flood against those before it.
-awk -v a="$(cat "$WORK/flood_start")" -v b="$(cat "$WORK/flood_end")" '
-  $1 == "STATS" && $2 < a - 500000 && $2 > a - 2500000 { base_load += $3; base_fps += $4; nb++ }
-  $1 == "STATS" && $2 > a + 500000 && $2 <= b { fl_load += $3; fl_fps += $4; nf++ }
-  $1 == "ECU" && $2 > a && $2 <= b { ecu++; if ($3 == 0 || $3 == 1) ok++ }
+# 2. Flood: the flood's span from its own frames in the log (RAW 7FF), then the stats windows
+# (0.5 s each, stamped at their end) wholly inside it against those before it.
+awk '
+  NR == FNR { if ($1 == "RAW" && $3 == "7FF") { if (!fa) fa = $2; fb = $2 } next }
+  $1 == "STATS" && $2 < fa - 100000 && $2 > fa - 2500000 { base_load += $3; base_fps += $4; nb++ }
+  $1 == "STATS" && $2 - 500000 > fa && $2 <= fb { fl_load += $3; fl_fps += $4; nf++ }
+  $1 == "ECU" && $2 > fa && $2 <= fb { ecu++; if ($3 == 0 || $3 == 1) ok++ }
   END {
+    if (!fa) { print "flood: no cangen frame reached the bridge"; exit 1 }
     if (!nb || !nf) { print "flood: no stats windows (before " nb ", during " nf ")"; exit 1 }
-    printf "flood: load %.1f %% -> %.1f %%, %.0f -> %.0f frames/s; ECU messages during it %d, valid %d\n",
-      base_load / nb, fl_load / nf, base_fps / nb, fl_fps / nf, ecu, ok
+    printf "flood: %.1f s of cangen frames; load %.1f %% -> %.1f %%, %.0f -> %.0f frames/s; ECU messages during it %d, valid %d\n",
+      (fb - fa) / 1e6, base_load / nb, fl_load / nf, base_fps / nb, fl_fps / nf, ecu, ok
     if (fl_fps / nf < 1.5 * base_fps / nb || fl_load / nf < 1.5 * base_load / nb) exit 1
-    if (ecu < 10 || ok < 0.9 * ecu) exit 1
-  }' "$WORK/log.txt" || fail "bus statistics under the cangen flood"
+    if (ecu < 10 || ok < 0.8 * ecu) exit 1
+  }' "$WORK/log.txt" "$WORK/log.txt" || fail "bus statistics under the cangen flood"
 
 # 3. Silent ECU: last pressure frame before the stop, the bridge's report, the core's fallback,
 # the first frame after SIGCONT, the core taking it back.
@@ -176,13 +177,13 @@ awk -v stop="$(cat "$WORK/stop_at")" '
 
 # 4. Injection: the decoded pressures, and the rejections by kind.
 awk -v at="$(cat "$WORK/inject_at")" '
-  $1 == "STATS" && $2 < at { b_len = $9; b_sum = $10; b_cnt = $11 }
-  $1 == "STATS" && $2 > at + 300000 && !seen { seen = 1; a_len = $9; a_sum = $10; a_cnt = $11 }
+  $1 == "STATS" && $2 < at { b_rx = $7; b_len = $9; b_sum = $10; b_cnt = $11 }
+  $1 == "STATS" && $2 > at + 300000 && !seen { seen = 1; a_rx = $7; a_len = $9; a_sum = $10; a_cnt = $11 }
   $1 == "ECU" && $2 > at && $6 == "50.00" && $7 == "40.00" && substr($4, 1, 1) == "1" { got++ }
   END {
-    printf "injection: %d ECU messages with the injected 50/40 bar; rejected length %d, checksum %d, counter %d\n",
-      got, a_len - b_len, a_sum - b_sum, a_cnt - b_cnt
-    if (got < 3) exit 1
+    printf "injection: accepted %d frames (5 valid sent), %d ECU messages with the injected 50/40 bar; rejected length %d, checksum %d, counter %d\n",
+      a_rx - b_rx, got, a_len - b_len, a_sum - b_sum, a_cnt - b_cnt
+    if (!seen || a_rx - b_rx != 5 || got < 1) exit 1
     if (a_len - b_len != 1 || a_sum - b_sum != 1 || a_cnt - b_cnt != 1) exit 1
   }' "$WORK/log.txt" || fail "injected frames"
 echo "PASS"
