@@ -20,7 +20,7 @@ set(hilrig_lcm_files
   state_override_status_t.lcm
   rig_event_t.lcm
   frame_ack_t.lcm
-  can_frame_t.lcm
+  can_frames_t.lcm
   can_stats_t.lcm)
 
 set(hilrig_lcm_cpp_dir ${CMAKE_BINARY_DIR}/lcmtypes/cpp)

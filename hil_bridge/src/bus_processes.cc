@@ -17,7 +17,7 @@
 #include "hil_bridge/dbc_parser.h"
 #include "hil_bridge/ecu_link.h"
 #include "hil_bridge/socketcan.h"
-#include "hilrig/can_frame_t.hpp"
+#include "hilrig/can_frames_t.hpp"
 #include "hilrig/can_stats_t.hpp"
 #include "hilrig/ecu_brake_t.hpp"
 #include "hilrig/frame_ack_t.hpp"
@@ -209,7 +209,8 @@ class Bridge {
     if (!lcm_) throw std::runtime_error("rig bridge: cannot open LCM at \"" + opt.lcm_url + "\"");
     lcm_subscribe(lcm_, hilrig::channels::kVehicleState, &Bridge::OnState, this);
     states_.reserve(4096);
-    buf_.reserve(4096);
+    buf_.reserve(16384);
+    ResetRaw();
     for (int k = 0; k < rig_.tx_count(); ++k) {
       tx_ids_[k] = rig_.tx(k).msg->id;
       // Lockstep: the mock ECU runs one control period per WHEEL_SPEEDS frame and answers it.
@@ -289,6 +290,7 @@ class Bridge {
   // At most this many frames per socket per pass, so that a flooded bus cannot keep the loop
   // from its cycle (the kernel queues the rest; SO_RXQ_OVFL counts what it drops).
   static constexpr int kMaxFramesPerPass = 64;
+  static constexpr int kRawBatch = 64;
 
   // Every frame on the bus: load, count and the raw channel.
   void DrainMonitor() {
@@ -302,19 +304,45 @@ class Bridge {
       ++window_frames_;
       window_bits_ += ClassicFrameBits(f.len, f.extended);
       if (!opt_.raw_frames) continue;
-      raw_.utime = ts > 0 ? ts / 1000 : WallUs();
-      raw_.frame = last_frame_;
-      raw_.direction = IsTxId(f.id) ? hilrig::can_frame_t::TX : hilrig::can_frame_t::RX;
-      raw_.id = static_cast<std::int32_t>(f.id);
-      raw_.extended = f.extended;
-      raw_.fd = f.fd;
-      raw_.brs = f.brs;
-      raw_.len = static_cast<std::int8_t>(f.len);
-      std::memset(raw_.data, 0, sizeof raw_.data);
-      std::memcpy(raw_.data, f.data, f.len);
-      Publish(raw_channel_.c_str(), raw_);
+      if (raw_.n == 0) raw_start_ns_ = MonoNs();
+      raw_.t_us[raw_.n] = ts > 0 ? ts / 1000 : WallUs();
+      raw_.id[raw_.n] = static_cast<std::int32_t>(f.id);
+      raw_.flags[raw_.n] = static_cast<std::int8_t>(
+          (f.extended ? hilrig::can_frames_t::EXTENDED : 0) |
+          (f.fd ? hilrig::can_frames_t::FD : 0) | (f.brs ? hilrig::can_frames_t::BRS : 0) |
+          (IsTxId(f.id) ? hilrig::can_frames_t::TX : 0));
+      raw_.len[raw_.n] = static_cast<std::int8_t>(f.len);
+      std::memcpy(raw_.data.data() + raw_.n_data, f.data, f.len);
+      raw_.n_data += f.len;
+      if (++raw_.n == kRawBatch) FlushRaw(true);
     }
+    FlushRaw(false);
   }
+  // Publishes the batch of raw frames when it is full, 10 ms old, or `now`.
+  void FlushRaw(bool now) {
+    if (raw_.n == 0 || (!now && MonoNs() - raw_start_ns_ < 10'000'000)) return;
+    raw_.utime = WallUs();
+    raw_.frame = last_frame_;
+    // The vectors keep their capacity (kRawBatch frames); the encoder reads n and n_data.
+    const int n = raw_.n, bytes = raw_.n_data;
+    raw_.t_us.resize(static_cast<std::size_t>(n));
+    raw_.id.resize(static_cast<std::size_t>(n));
+    raw_.flags.resize(static_cast<std::size_t>(n));
+    raw_.len.resize(static_cast<std::size_t>(n));
+    raw_.data.resize(static_cast<std::size_t>(bytes));
+    Publish(raw_channel_.c_str(), raw_);
+    ResetRaw();
+  }
+  void ResetRaw() {
+    raw_.n = 0;
+    raw_.n_data = 0;
+    raw_.t_us.resize(kRawBatch);
+    raw_.id.resize(kRawBatch);
+    raw_.flags.resize(kRawBatch);
+    raw_.len.resize(kRawBatch);
+    raw_.data.resize(kRawBatch * 64);
+  }
+
   // The ECU's frames; returns whether a pressure message was accepted.
   bool DrainControl(double t) {
     bool pressures = false;
@@ -471,7 +499,8 @@ class Bridge {
   std::array<std::int64_t, RigSide::kMaxMessages> reported_timeouts_{};
   std::vector<hilrig::vehicle_state_t> states_;
   std::vector<std::uint8_t> buf_;
-  hilrig::can_frame_t raw_{};
+  hilrig::can_frames_t raw_{};
+  std::int64_t raw_start_ns_ = 0;
   hilrig::can_stats_t stats_{};
   hilrig::ecu_brake_t eb_{};
   hilrig::vehicle_state_t latest_{};
@@ -607,6 +636,7 @@ int Bridge::Run(std::ostream& out) {
   }
   bool ignored = false;
   DrainBus(last_t_, &ignored);
+  FlushRaw(true);
   FillStats(MonoNs());
   const std::string final_stats = FormatCanStats(stats_);
   PublishStats(MonoNs());

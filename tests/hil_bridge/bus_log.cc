@@ -2,7 +2,7 @@
 // the bus tests' awk checks, one per event, in log order:
 //   STATE <utime> <frame> <sim_time_s> <abs_available>
 //   ECU <utime> <status> <pressure_valid fl fr rl rr as 0/1 digits> <status_valid> <p_fl> <p_fr>
-//   RAW <utime> <id hex> <TX|RX> <len> <data hex>            (HILRIG_CAN_RAW_*)
+//   RAW <utime> <id hex> <TX|RX> <len> <data hex>            (HILRIG_CAN_RAW_*, per frame)
 //   STATS <utime> <load_pct> <frames_per_s> <bus_frames> <tx> <rx> <rejected> <bad_length>
 //         <bad_checksum> <bad_counter> <timeouts> <rx_dropped>   (HILRIG_CAN_STATS_*)
 //   EVENT <utime> <source> <kind> <text>
@@ -13,7 +13,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "hilrig/can_frame_t.hpp"
+#include "hilrig/can_frames_t.hpp"
 #include "hilrig/can_stats_t.hpp"
 #include "hilrig/ecu_brake_t.hpp"
 #include "hilrig/rig_event_t.hpp"
@@ -64,14 +64,19 @@ int main(int argc, char** argv) {
                     m.status_valid ? 1 : 0, m.pressure_bar[0], m.pressure_bar[1]);
       }
     } else if (Starts(ch, "HILRIG_CAN_RAW_")) {
-      hilrig::can_frame_t m;
+      hilrig::can_frames_t m;
       if (!Decode(*e, &m)) {
         ++undecodable;
       } else {
-        std::printf("RAW %" PRId64 " %X %s %d ", m.utime, static_cast<unsigned>(m.id),
-                    m.direction == hilrig::can_frame_t::TX ? "TX" : "RX", m.len);
-        for (int i = 0; i < m.len && i < 64; ++i) std::printf("%02X", m.data[i]);
-        std::printf("\n");
+        int at = 0;
+        for (int k = 0; k < m.n; ++k) {
+          std::printf("RAW %" PRId64 " %X %s %d ", m.t_us[k], static_cast<unsigned>(m.id[k]),
+                      (m.flags[k] & hilrig::can_frames_t::TX) ? "TX" : "RX", m.len[k]);
+          for (int i = 0; i < m.len[k] && at + i < m.n_data; ++i)
+            std::printf("%02X", m.data[at + i]);
+          at += m.len[k];
+          std::printf("\n");
+        }
       }
     } else if (Starts(ch, "HILRIG_CAN_STATS_")) {
       hilrig::can_stats_t m;

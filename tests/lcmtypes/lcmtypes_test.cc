@@ -16,7 +16,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "hilrig/can_frame_t.hpp"
+#include "hilrig/can_frames_t.hpp"
 #include "hilrig/can_stats_t.hpp"
 #include "hilrig/driver_input_t.hpp"
 #include "hilrig/ecu_brake_t.hpp"
@@ -398,18 +398,26 @@ struct Fields<hilrig::frame_ack_t> {
 };
 
 template <>
-struct Fields<hilrig::can_frame_t> {
-  static void Prepare(hilrig::can_frame_t&) {}
+struct Fields<hilrig::can_frames_t> {
+  static void Prepare(hilrig::can_frames_t& m) {
+    m.n = 3;
+    m.t_us.resize(3);
+    m.id.resize(3);
+    m.flags.resize(3);
+    m.len.resize(3);
+    m.n_data = 11;
+    m.data.resize(11);
+  }
   template <class M, class V>
   static void Visit(M& a, M& b, V&& v) {
     HILRIG_FIELD(utime);
     HILRIG_FIELD(frame);
-    HILRIG_FIELD(direction);
+    HILRIG_COUNT(n);
+    HILRIG_FIELD(t_us);
     HILRIG_FIELD(id);
-    HILRIG_BOOL(extended);
-    HILRIG_BOOL(fd);
-    HILRIG_BOOL(brs);
+    HILRIG_FIELD(flags);
     HILRIG_FIELD(len);
+    HILRIG_COUNT(n_data);
     HILRIG_FIELD(data);
   }
 };
@@ -473,7 +481,7 @@ using AllTypes =
     ::testing::Types<hilrig::vehicle_state_t, hilrig::driver_input_t, hilrig::ecu_brake_t,
                      hilrig::steering_feedback_t, hilrig::frame_stats_t, hilrig::heartbeat_t,
                      hilrig::state_override_t, hilrig::state_override_status_t, hilrig::rig_event_t,
-                     hilrig::frame_ack_t, hilrig::can_frame_t, hilrig::can_stats_t>;
+                     hilrig::frame_ack_t, hilrig::can_frames_t, hilrig::can_stats_t>;
 
 class TypeNames {
  public:
@@ -557,7 +565,7 @@ TEST(LcmTypes, FingerprintsDifferBetweenTypes) {
       hilrig::frame_stats_t::getHash(),    hilrig::heartbeat_t::getHash(),
       hilrig::state_override_t::getHash(), hilrig::state_override_status_t::getHash(),
       hilrig::rig_event_t::getHash(),      hilrig::frame_ack_t::getHash(),
-      hilrig::can_frame_t::getHash(),      hilrig::can_stats_t::getHash()};
+      hilrig::can_frames_t::getHash(),     hilrig::can_stats_t::getHash()};
   EXPECT_EQ(std::set<int64_t>(hashes.begin(), hashes.end()).size(), hashes.size());
 }
 

@@ -18,7 +18,7 @@ inline constexpr char kStateOverrideStatus[] =
 inline constexpr char kEvent[] = "HILRIG_EVENT";         ///< rig_event_t
 inline constexpr char kFrameAck[] = "HILRIG_FRAME_ACK";  ///< frame_ack_t
 /// Per CAN interface: the prefix plus the upper-case interface name (HILRIG_CAN_RAW_VCAN0).
-inline constexpr char kCanRawPrefix[] = "HILRIG_CAN_RAW_";      ///< can_frame_t
+inline constexpr char kCanRawPrefix[] = "HILRIG_CAN_RAW_";      ///< can_frames_t
 inline constexpr char kCanStatsPrefix[] = "HILRIG_CAN_STATS_";  ///< can_stats_t
 
 }  // namespace hilrig::channels
