@@ -21,7 +21,9 @@ set(hilrig_lcm_files
   rig_event_t.lcm
   frame_ack_t.lcm
   can_frames_t.lcm
-  can_stats_t.lcm)
+  can_stats_t.lcm
+  log_meta_t.lcm
+  abs_state_t.lcm)
 
 set(hilrig_lcm_cpp_dir ${CMAKE_BINARY_DIR}/lcmtypes/cpp)
 set(hilrig_lcm_java_dir ${CMAKE_BINARY_DIR}/lcmtypes/java)

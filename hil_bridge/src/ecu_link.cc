@@ -579,6 +579,7 @@ void MockEcu::Step(double t_s, double dt_s) {
     }
     hin_.pump_on = ao.status.pump_on;
     next_control_s_ = t_s + period;
+    ++control_periods_;
   }
   hin_.master_pressure_bar = in_.master_pressure_bar;
   hu_.Step(hin_, dt_s);
@@ -606,6 +607,36 @@ int MockEcu::Transmit(double t_s, BusFrame* out) {
   return n;
 }
 
+static_assert(
+    hilrig::abs_state_t::PASS_THROUGH == static_cast<int>(::hil_bridge::AbsPhase::kPassThrough) &&
+        hilrig::abs_state_t::HOLD_DECEL == static_cast<int>(::hil_bridge::AbsPhase::kHoldDecel) &&
+        hilrig::abs_state_t::DUMP == static_cast<int>(::hil_bridge::AbsPhase::kDump) &&
+        hilrig::abs_state_t::HOLD_AFTER_DUMP ==
+            static_cast<int>(::hil_bridge::AbsPhase::kHoldAfterDump) &&
+        hilrig::abs_state_t::BUILD == static_cast<int>(::hil_bridge::AbsPhase::kBuild) &&
+        hilrig::abs_state_t::HOLD_ACCEL == static_cast<int>(::hil_bridge::AbsPhase::kHoldAccel) &&
+        hilrig::abs_state_t::PULSE_BUILD == static_cast<int>(::hil_bridge::AbsPhase::kPulseBuild),
+    "abs_state_t's phase constants are hil_bridge::AbsPhase's values");
+
+void MockEcu::FillAbsState(hilrig::abs_state_t* out) const {
+  const AbsOutput& ao = abs_.output();
+  out->enabled = abs_.enabled();
+  out->reference_speed_mps = ao.reference_speed_mps;
+  for (int i = 0; i < 4; ++i) {
+    const ::hil_bridge::AbsWheelOutput& w = ao.wheel[i];
+    out->phase[i] = static_cast<std::int8_t>(w.phase);
+    out->active[i] = w.active;
+    out->cycles[i] = static_cast<std::int32_t>(w.cycles);
+    out->slip[i] = w.slip;
+    out->wheel_accel_mps2[i] = w.accel_mps2;
+    out->inlet_open[i] = w.valves.inlet_open;
+    out->outlet_open[i] = w.valves.outlet_open;
+    out->pressure_bar[i] = hu_.wheel_pressure_bar(i);
+  }
+  out->pump_on = ao.status.pump_on;
+  out->warning_lamp = ao.status.warning_lamp;
+}
+
 std::int64_t MockEcu::frames_rejected() const {
   return wheel_speeds_.rx.rejected() + brake_demand_.rx.rejected();
 }
@@ -613,11 +644,11 @@ std::int64_t MockEcu::frames_rejected() const {
 // ------------------------------------------------------------------------------- in process
 
 InProcessEcu::InProcessEcu(const std::string& dbc_path, const std::string& mapping_path,
-                           bool abs_enabled)
+                           bool abs_enabled, const AbsParams& abs)
     : db_(dbc::LoadDbcFile(dbc_path)),
       map_(sim_core::LoadCanMapping(mapping_path)),
       rig_(db_, map_),
-      ecu_(db_, map_, AbsParams{}, HydraulicParams{}, abs_enabled),
+      ecu_(db_, map_, abs, HydraulicParams{}, abs_enabled),
       abs_enabled_(abs_enabled) {}
 
 void InProcessEcu::BeforeStep(double t_s, const sim_core::VehicleModel& model,

@@ -960,4 +960,66 @@ CanMapping LoadCanMapping(const std::string& path) {
   return map;
 }
 
+const std::vector<std::string>& RegressionKpiNames() {
+  static const std::vector<std::string> names = {"stopping_distance_m",
+                                                 "stop_time_s",
+                                                 "mfdd_mps2",
+                                                 "locked_above_15kmh_s",
+                                                 "yaw_change_deg",
+                                                 "abs_yaw_change_deg",
+                                                 "max_lateral_deviation_m",
+                                                 "max_lateral_accel_mps2",
+                                                 "final_speed_mps",
+                                                 "distance_m",
+                                                 "cone_margin_m",
+                                                 "front_cycles_per_s",
+                                                 "rear_cycles_per_s",
+                                                 "frames_rejected"};
+  return names;
+}
+
+RegressionCase LoadRegressionCase(const std::string& path) {
+  const toml::table doc = Parse(path);
+  Table root(path, &doc, "", 1);
+  RegressionCase c;
+  c.source_file = path;
+  c.name = root.String("name");
+  c.description = root.OptString("description").value_or("");
+  const std::string scenario = root.String("scenario");
+  const std::filesystem::path resolved =
+      (std::filesystem::path(path).parent_path() / scenario).lexically_normal();
+  std::error_code ec;
+  if (!scenario.empty() && !std::filesystem::is_regular_file(resolved, ec)) {
+    root.Fail("scenario", "expected an existing scenario file (got \"" + scenario +
+                              "\", resolved to " + resolved.string() + ")");
+  }
+  c.scenario_file = resolved.string();
+  static const std::vector<std::string_view> kEcu = {"abs_on", "abs_off", "none"};
+  const std::size_t ecu = root.OptChoice("ecu", kEcu).value_or(0);
+  c.ecu = ecu == 0   ? RegressionCase::Ecu::kAbsOn
+          : ecu == 1 ? RegressionCase::Ecu::kAbsOff
+                     : RegressionCase::Ecu::kNone;
+  Table crit = root.Sub("criteria");
+  if (crit.present()) {
+    for (const std::string& kpi : RegressionKpiNames()) {
+      Table t = crit.Sub(kpi, false);
+      if (!t.present()) continue;
+      Criterion cr;
+      cr.kpi = kpi;
+      cr.line = t.line();
+      cr.min = t.OptNumber("min", Closed(-1e9, 1e9));
+      cr.max = t.OptNumber("max", Closed(-1e9, 1e9));
+      cr.source = t.OptString("source").value_or("");
+      if (!cr.min && !cr.max) t.Fail("max", "missing; expected min and/or max");
+      if (cr.min && cr.max && *cr.min > *cr.max) t.Fail("min", "expected min <= max");
+      t.Finish();
+      c.criteria.push_back(cr);
+    }
+    crit.Finish();
+  }
+  root.Finish();
+  if (c.criteria.empty()) throw ConfigError(path, 1, "criteria", "expected at least one criterion");
+  return c;
+}
+
 }  // namespace sim_core

@@ -318,6 +318,9 @@ RunResult RunScenario(const ScenarioParams& sc, const VehicleParams& vp, const R
     const double t = static_cast<double>(k) * period;
     ModelInput in;
     in.driver = driver.Update(t, *model);
+    // The peer may replace the driver's inputs (a recorded drive) and set the ECU's pressures;
+    // the brake onset below sees what the model gets.
+    if (opt.peer) opt.peer->BeforeStep(t, *model, &in);
     if (!r.braked && (in.driver.brake_pedal_force_n > 0.0 || in.driver.brake_pedal_travel > 0.0)) {
       r.braked = true;
       r.brake_onset_time_s = t;
@@ -340,7 +343,6 @@ RunResult RunScenario(const ScenarioParams& sc, const VehicleParams& vp, const R
                  eps * v0) /
                     (mu * kStandardGravity * eps * eps);
     }
-    if (opt.peer) opt.peer->BeforeStep(t, *model, &in);
     const StepStatus st = model->Step(in);
     if (st != StepStatus::kOk) {
       std::ostringstream msg;
@@ -350,6 +352,7 @@ RunResult RunScenario(const ScenarioParams& sc, const VehicleParams& vp, const R
       break;
     }
     ++r.frames;
+    if (opt.sink) opt.sink->AfterStep(t, *model, in);
     const ModelOutput& o = model->output();
     const double x = model->state(kChassisX), y = model->state(kChassisY);
     distance += std::hypot(x - prev_x, y - prev_y);

@@ -16,6 +16,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "hilrig/abs_state_t.hpp"
 #include "hilrig/can_frames_t.hpp"
 #include "hilrig/can_stats_t.hpp"
 #include "hilrig/driver_input_t.hpp"
@@ -23,6 +24,7 @@
 #include "hilrig/frame_ack_t.hpp"
 #include "hilrig/frame_stats_t.hpp"
 #include "hilrig/heartbeat_t.hpp"
+#include "hilrig/log_meta_t.hpp"
 #include "hilrig/rig_event_t.hpp"
 #include "hilrig/state_override_status_t.hpp"
 #include "hilrig/state_override_t.hpp"
@@ -453,6 +455,59 @@ struct Fields<hilrig::can_stats_t> {
   }
 };
 
+template <>
+struct Fields<hilrig::log_meta_t> {
+  static void Prepare(hilrig::log_meta_t& m) {
+    m.n_types = 2;
+    m.type_names.resize(2);
+    m.type_hashes.resize(2);
+    m.type_sources.resize(2);
+    m.n_files = 3;
+    m.file_roles.resize(3);
+    m.file_paths.resize(3);
+    m.file_contents.resize(3);
+  }
+  template <class M, class V>
+  static void Visit(M& a, M& b, V&& v) {
+    HILRIG_FIELD(utime);
+    HILRIG_FIELD(version);
+    HILRIG_FIELD(software);
+    HILRIG_FIELD(host);
+    HILRIG_FIELD(command);
+    HILRIG_FIELD(mode);
+    HILRIG_COUNT(n_types);
+    HILRIG_FIELD(type_names);
+    HILRIG_FIELD(type_hashes);
+    HILRIG_FIELD(type_sources);
+    HILRIG_COUNT(n_files);
+    HILRIG_FIELD(file_roles);
+    HILRIG_FIELD(file_paths);
+    HILRIG_FIELD(file_contents);
+  }
+};
+
+template <>
+struct Fields<hilrig::abs_state_t> {
+  static void Prepare(hilrig::abs_state_t&) {}
+  template <class M, class V>
+  static void Visit(M& a, M& b, V&& v) {
+    HILRIG_FIELD(utime);
+    HILRIG_FIELD(frame);
+    HILRIG_BOOL(enabled);
+    HILRIG_FIELD(reference_speed_mps);
+    HILRIG_FIELD(phase);
+    HILRIG_BOOL(active);
+    HILRIG_FIELD(cycles);
+    HILRIG_FIELD(slip);
+    HILRIG_FIELD(wheel_accel_mps2);
+    HILRIG_BOOL(inlet_open);
+    HILRIG_BOOL(outlet_open);
+    HILRIG_FIELD(pressure_bar);
+    HILRIG_BOOL(pump_on);
+    HILRIG_BOOL(warning_lamp);
+  }
+};
+
 #undef HILRIG_FIELD
 #undef HILRIG_BOOL
 #undef HILRIG_COUNT
@@ -481,7 +536,8 @@ using AllTypes =
     ::testing::Types<hilrig::vehicle_state_t, hilrig::driver_input_t, hilrig::ecu_brake_t,
                      hilrig::steering_feedback_t, hilrig::frame_stats_t, hilrig::heartbeat_t,
                      hilrig::state_override_t, hilrig::state_override_status_t, hilrig::rig_event_t,
-                     hilrig::frame_ack_t, hilrig::can_frames_t, hilrig::can_stats_t>;
+                     hilrig::frame_ack_t, hilrig::can_frames_t, hilrig::can_stats_t,
+                     hilrig::log_meta_t, hilrig::abs_state_t>;
 
 class TypeNames {
  public:
@@ -588,7 +644,8 @@ TEST(LcmTypes, EveryChannelIsDocumented) {
         hilrig::channels::kEcuBrake, hilrig::channels::kSteeringFeedback,
         hilrig::channels::kFrameStats, hilrig::channels::kHeartbeat,
         hilrig::channels::kStateOverride, hilrig::channels::kStateOverrideStatus,
-        hilrig::channels::kEvent, hilrig::channels::kFrameAck}) {
+        hilrig::channels::kEvent, hilrig::channels::kFrameAck, hilrig::channels::kLogMeta,
+        hilrig::channels::kAbsState}) {
     EXPECT_NE(text.str().find(std::string("`") + channel + "`"), std::string::npos)
         << channel << " is not documented in lcmtypes/README.md";
   }

@@ -8,6 +8,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "recording.h"
 #include "sim_command.h"
 #include "sim_core/config.h"
 
@@ -23,6 +24,12 @@ constexpr Subcommand kSubcommands[] = {
     {"remote-brake", "example SPINE remote: computes one corner's caliper pressure"},
     {"bridge", "LCM <-> CAN bridge to the ABS ECU (SocketCAN, a DBC and its mapping file)"},
     {"ecu", "the mock ABS ECU on a SocketCAN interface"},
+    {"replay", "publish a log on LCM again: speed, pause/step, seek, window, loop, filter, remap"},
+    {"regress", "re-drive a recorded run (sim + mock ECU) and compare it with the recording"},
+    {"demo", "split-mu stop with the mock ECU, ABS on and off, recorded, and their report"},
+    {"record", "record a rig's LCM traffic to a self-describing log (lcm-logger's format)"},
+    {"report", "HTML report of logs with KPIs and plots (runs rig-report)"},
+    {"export", "export a log to MCAP for Foxglove (runs rig-export)"},
     {"can", "encode or decode frames of the rig's DBC (cansend / candump text)"},
 };
 
@@ -121,6 +128,50 @@ int RunMain(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       return kExitUsage;
     } catch (const std::exception& e) {
       err << "rig " << cmd << ": " << e.what() << "\n";
+      return kExitError;
+    }
+  }
+  if (cmd == "replay") {
+    try {
+      return RunReplayCommand(rest, out, err);
+    } catch (const UsageError& e) {
+      err << "rig replay: " << e.what() << "\n";
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      err << "rig replay: " << e.what() << "\n";
+      return kExitError;
+    }
+  }
+  if (cmd == "regress") {
+    try {
+      return RunRegressCommand(rest, out, err);
+    } catch (const UsageError& e) {
+      err << "rig regress: " << e.what() << "\n";
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      err << "rig regress: " << e.what() << "\n";
+      return kExitFault;
+    }
+  }
+  if (cmd == "demo") {
+    try {
+      return RunDemoCommand(rest, out, err);
+    } catch (const UsageError& e) {
+      err << "rig demo: " << e.what() << "\n";
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      err << "rig demo: " << e.what() << "\n";
+      return kExitError;
+    }
+  }
+  if (cmd == "record") {
+    try {
+      return RunRecordCommand(rest, out, err);
+    } catch (const UsageError& e) {
+      err << "rig record: " << e.what() << "\n";
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      err << "rig record: " << e.what() << "\n";
       return kExitError;
     }
   }

@@ -1,14 +1,16 @@
 #include "sim_command.h"
 
+#include <atomic>
 #include <charconv>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
-
-#include <atomic>
-#include <csignal>
+#include <thread>
 
 #include "sim_core/config.h"
 #include "sim_core/core/core_process.h"
@@ -16,6 +18,8 @@
 #include "hil_bridge/bus_processes.h"
 #include "hil_bridge/ecu_link.h"
 #include "sim_core/runner.h"
+#include "lcmtypes/channels.h"
+#include "recording.h"
 
 namespace rig {
 
@@ -71,6 +75,11 @@ std::string SimUsage() {
          "  --dbc FILE        the interface DBC (default: the rig file's, else\n"
          "                    rigs/dbc/hilrig_abs.dbc beside the scenario's folder); its mapping\n"
          "                    is the file beside it named *.map.toml\n"
+         "  --record LOG      write the run to LOG in lcm-logger's format (lcm-logplayer plays\n"
+         "                    it), the log's metadata first (types, files, software). fast: the\n"
+         "                    vehicle state, driver input, ECU pressures and ABS state of every\n"
+         "                    frame, on sim time; realtime/lockstep: every message on the rig's\n"
+         "                    LCM (as rig record)\n"
          "  --rig FILE        rig file (rigs/rigs/*.toml): LCM URL, real-time settings, inputs,\n"
          "                    lockstep peers; required by realtime and lockstep. fast uses its\n"
          "                    [can] table (DBC, mapping, mock ECU ABS switch)\n"
@@ -81,6 +90,8 @@ std::string SimUsage() {
 
 SimOptions ParseSimArgs(const std::vector<std::string>& args) {
   SimOptions o;
+  o.command_line = "rig sim";
+  for (const std::string& a : args) o.command_line += " " + a;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
@@ -121,6 +132,8 @@ SimOptions ParseSimArgs(const std::vector<std::string>& args) {
     } else if (key == "--abs") {
       o.abs = next();
       if (o.abs != "on" && o.abs != "off") throw UsageError("--abs: expected on or off");
+    } else if (key == "--record") {
+      o.record_path = next();
     } else if (key == "--dbc") {
       o.dbc_path = next();
     } else {
@@ -151,6 +164,35 @@ int RunSim(const SimOptions& o, std::ostream& out, std::ostream& err) {
         o.mode == "realtime" ? sim_core::core::Mode::kRealtime : sim_core::core::Mode::kLockstep;
     co.duration_s = o.duration_s;
     sim_core::core::CoreProcess core(rig, sc, vp, road, co);
+    // --record: a recorder of the rig's LCM traffic in this process (as `rig record` would be
+    // beside it), from before the first frame until the core has finished.
+    std::atomic<bool> stop_recorder{false};
+    std::thread recorder;
+    std::ostringstream recorder_out;
+    int recorder_rc = 0;
+    if (!o.record_path.empty()) {
+      RecordOptions ropt;
+      ropt.lcm_url = rig.lcm_url;
+      ropt.out_path = o.record_path;
+      ropt.command = o.command_line;
+      ropt.files = {{"rig", o.rig_path},
+                    {"scenario", o.scenario_path},
+                    {"vehicle", sc.vehicle_file},
+                    {"road", sc.road_file}};
+      if (rig.can) {
+        ropt.files.push_back({"dbc", rig.can_dbc_file});
+        ropt.files.push_back({"mapping", rig.can_mapping_file});
+      }
+      recorder = std::thread([ropt, &stop_recorder, &recorder_out, &recorder_rc] {
+        try {
+          recorder_rc = RunRecorder(ropt, stop_recorder, recorder_out);
+        } catch (const std::exception& e) {
+          recorder_out << "rig sim --record: " << e.what() << "\n";
+          recorder_rc = kExitError;
+        }
+      });
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));  // subscribed before frame 0
+    }
     g_core = &core;
     std::signal(SIGINT, OnStopSignal);
     std::signal(SIGTERM, OnStopSignal);
@@ -158,9 +200,14 @@ int RunSim(const SimOptions& o, std::ostream& out, std::ostream& err) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     g_core = nullptr;
+    if (recorder.joinable()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last messages in flight
+      stop_recorder.store(true);
+      recorder.join();
+    }
     out << "rig sim (" << o.mode << ", rig " << rig.name << ", scenario " << sc.name << ")\n"
-        << r.report;
-    return r.exit_code;
+        << r.report << recorder_out.str();
+    return r.exit_code != 0 ? r.exit_code : recorder_rc;
   }
   // Fast mode runs in one process; of a rig file it takes the [can] table (DBC, mapping and the
   // mock ECU's ABS switch), the rest is for realtime and lockstep.
@@ -174,6 +221,8 @@ int RunSim(const SimOptions& o, std::ostream& out, std::ostream& err) {
   }
   sim_core::RunOptions ro;
   std::unique_ptr<hilrig::bridge::InProcessEcu> ecu;
+  std::string ecu_dbc, ecu_mapping;
+  bool ecu_abs_on = false;
   const bool with_ecu = o.abs == "on" || o.abs == "off" || (o.abs.empty() && (sc.abs || rig.can));
   if (with_ecu) {
     std::string dbc =
@@ -194,13 +243,48 @@ int RunSim(const SimOptions& o, std::ostream& out, std::ostream& err) {
     if (mapping.empty()) mapping = std::filesystem::path(dbc).replace_extension(".map.toml");
     if (!o.abs.empty()) abs_on = o.abs == "on";
     ecu = std::make_unique<hilrig::bridge::InProcessEcu>(dbc, mapping.string(), abs_on);
+    ecu_dbc = dbc;
+    ecu_mapping = mapping.string();
+    ecu_abs_on = abs_on;
     ro.peer = ecu.get();
+  }
+  // --record: the run as an LCM log, on sim time (the same inputs give the same log).
+  std::unique_ptr<hilrig::logio::LogWriter> log;
+  std::unique_ptr<LogSink> sink;
+  if (!o.record_path.empty()) {
+    hilrig::logio::WriterOptions wo;
+    wo.block_when_full = true;  // offline: nothing is dropped
+    log = std::make_unique<hilrig::logio::LogWriter>(o.record_path, wo);
+    std::vector<hilrig::logio::RunFile> files = {
+        {"scenario", o.scenario_path}, {"vehicle", sc.vehicle_file}, {"road", sc.road_file}};
+    if (!o.rig_path.empty()) files.push_back({"rig", o.rig_path});
+    if (ecu) {
+      files.push_back({"dbc", ecu_dbc});
+      files.push_back({"mapping", ecu_mapping});
+    }
+    const hilrig::log_meta_t meta = hilrig::logio::MakeLogMeta("fast", o.command_line, files, 0);
+    log->WriteMessage(hilrig::channels::kLogMeta, meta, 0);
+    WriteEvent(
+        log.get(), 0, -1, 0, "run_start",
+        "scenario " + sc.name +
+            (ecu ? (ecu_abs_on ? ", mock ECU, ABS on" : ", mock ECU, ABS off") : ", no ECU"));
+    sink = std::make_unique<LogSink>(log.get(), ecu.get());
+    ro.sink = sink.get();
   }
   ro.csv_path = o.csv_path;
   ro.csv_every_n_frames = o.csv_every;
   ro.duration_s = o.duration_s;
   const sim_core::RunResult r = sim_core::RunScenario(sc, vp, road, ro);
   if (!o.summary_path.empty()) sim_core::WriteSummaryJson(o.summary_path, r);
+  if (log) {
+    const auto end_us = static_cast<std::int64_t>(std::llround(r.sim_time_s * 1e6));
+    WriteEvent(log.get(), end_us, static_cast<std::int64_t>(r.frames) - 1, r.ok() ? 0 : 2,
+               "run_end", KpiJson(r));
+    log->Close();
+    const hilrig::logio::WriterStats ws = log->stats();
+    out << "log:               " << o.record_path << " (" << ws.written << " events, " << ws.bytes
+        << " bytes)\n";
+  }
 
   out << sim_core::HumanSummary(r);
   if (!r.ok()) {

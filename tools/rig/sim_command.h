@@ -22,10 +22,12 @@ struct SimOptions {
   std::string summary_path;   ///< empty: no summary file
   std::string csv_path;       ///< empty: no CSV
   int csv_every = 1;
-  double duration_s = 0.0;  ///< > 0 overrides the scenario
-  std::string rig_path;     ///< rig file (realtime, lockstep)
-  std::string abs;          ///< fast: "on"/"off" runs the in-process mock ECU; "" = scenario's
-  std::string dbc_path;     ///< fast with the mock ECU: the interface DBC
+  double duration_s = 0.0;   ///< > 0 overrides the scenario
+  std::string rig_path;      ///< rig file (realtime, lockstep)
+  std::string abs;           ///< fast: "on"/"off" runs the in-process mock ECU; "" = scenario's
+  std::string dbc_path;      ///< fast with the mock ECU: the interface DBC
+  std::string record_path;   ///< fast: write the run to this LCM log
+  std::string command_line;  ///< for the log's metadata
   bool help = false;
 };
 
@@ -41,6 +43,25 @@ class UsageError : public std::exception {
 
 /// A whole number (from_chars: no trailing text). @throws UsageError naming `opt`.
 double ParseNumber(const std::string& opt, const std::string& text);
+
+/// `rig demo [-o DIR]`: the split-mu stop with ABS on and off, recorded, and their report.
+int RunDemoCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+/// `rig replay LOG ...`: publish a log on LCM with speed, pause/step, seek, window, loop,
+/// channel filter and remap, and gap notices.
+int RunReplayCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+/// `rig regress --suite DIR`: every case of DIR in parallel (`jobs` <= 0: one per core), each run
+/// twice for determinism; JUnit XML to `junit`, logs into `out_dir` (both optional).
+int RunSuite(const std::string& dir, int jobs, const std::string& junit, const std::string& out_dir,
+             std::ostream& out);
+
+/// `rig regress --r13h DIR`: the UN R13-H Annex 6 runs, recorded in DIR, and epsilon.
+int RunR13h(const std::string& dir, const std::string& vehicle_path, const std::string& road_path,
+            const std::string& dbc_path, std::ostream& out);
+
+/// `rig regress LOG ...`: re-drive a recorded run and compare it frame by frame.
+int RunRegressCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 /// `rig can encode|decode ...`: frames by hand with the mapping's counters and checksums.
 int RunCanCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);

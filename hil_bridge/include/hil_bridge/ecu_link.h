@@ -19,6 +19,7 @@
 #include "hil_bridge/checksum.h"
 #include "hil_bridge/dbc.h"
 #include "hil_bridge/hydraulics.h"
+#include "hilrig/abs_state_t.hpp"
 #include "hilrig/ecu_brake_t.hpp"
 #include "hilrig/vehicle_state_t.hpp"
 #include "sim_core/rig.h"
@@ -187,6 +188,12 @@ class MockEcu {
   /// The frames due at t_s (at most 2). Real-time safe.
   int Transmit(double t_s, BusFrame* out);
   const AbsOutput& abs() const { return abs_.output(); }
+  bool abs_enabled() const { return abs_.enabled(); }
+  const HydraulicUnit& hydraulics() const { return hu_; }
+  /// The controller and hydraulic unit inside (utime and frame are the caller's).
+  void FillAbsState(hilrig::abs_state_t* out) const;
+  /// Control periods run so far.
+  std::int64_t control_periods() const { return control_periods_; }
   std::int64_t frames_rejected() const;
   double active_time_s(int wheel) const { return active_s_[wheel]; }
 
@@ -199,6 +206,7 @@ class MockEcu {
   AbsInput in_{};
   HydraulicInput hin_{};
   double next_control_s_ = 0.0;
+  std::int64_t control_periods_ = 0;
   std::array<double, 4> active_s_{};
 };
 
@@ -207,10 +215,15 @@ class MockEcu {
 class InProcessEcu : public sim_core::RunPeer {
  public:
   /// @throws std::runtime_error naming the DBC or mapping file and what is wrong in it.
-  InProcessEcu(const std::string& dbc_path, const std::string& mapping_path, bool abs_enabled);
+  InProcessEcu(const std::string& dbc_path, const std::string& mapping_path, bool abs_enabled,
+               const AbsParams& abs = AbsParams{});
   void BeforeStep(double t_s, const sim_core::VehicleModel& model,
                   sim_core::ModelInput* in) override;
   void Summarize(sim_core::EcuRunSummary* out) const override;
+  const RigSide& rig() const { return rig_; }
+  const MockEcu& ecu() const { return ecu_; }
+  /// What the rig side decoded at t_s, as the bridge would publish it on HILRIG_ECU_BRAKE.
+  void FillEcuBrake(double t_s, hilrig::ecu_brake_t* out) const { rig_.Fill(t_s, out); }
 
  private:
   dbc::Database db_;

@@ -17,6 +17,8 @@ inline constexpr char kStateOverrideStatus[] =
     "HILRIG_STATE_OVERRIDE_STATUS";                      ///< state_override_status_t
 inline constexpr char kEvent[] = "HILRIG_EVENT";         ///< rig_event_t
 inline constexpr char kFrameAck[] = "HILRIG_FRAME_ACK";  ///< frame_ack_t
+inline constexpr char kLogMeta[] = "HILRIG_LOG_META";    ///< log_meta_t (first event of a log)
+inline constexpr char kAbsState[] = "HILRIG_ABS_STATE";  ///< abs_state_t
 /// Per CAN interface: the prefix plus the upper-case interface name (HILRIG_CAN_RAW_VCAN0).
 inline constexpr char kCanRawPrefix[] = "HILRIG_CAN_RAW_";      ///< can_frames_t
 inline constexpr char kCanStatsPrefix[] = "HILRIG_CAN_STATS_";  ///< can_stats_t

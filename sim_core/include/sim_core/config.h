@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim_core/regression.h"
 #include "sim_core/rig.h"
 #include "sim_core/road.h"
 #include "sim_core/scenario.h"
@@ -41,5 +42,7 @@ RigParams LoadRig(const std::string& path);
 /// A CAN mapping file. Signal and field names are checked later, against the DBC and the LCM
 /// types (hil_bridge), with the lines recorded here.
 CanMapping LoadCanMapping(const std::string& path);
+/// A regression case (rigs/regression/*.toml). @throws ConfigError naming file, line and key.
+RegressionCase LoadRegressionCase(const std::string& path);
 
 }  // namespace sim_core

@@ -94,11 +94,20 @@ class RunPeer {
   virtual void Summarize(EcuRunSummary* out) const = 0;
 };
 
+/// Sees every frame after it was stepped (a recorder). Not owned.
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  /// After frame k, which started at t_s with input `in`.
+  virtual void AfterStep(double t_s, const VehicleModel& model, const ModelInput& in) = 0;
+};
+
 struct RunOptions {
   std::string csv_path;        ///< empty: no CSV
   int csv_every_n_frames = 1;  ///< CSV decimation (>= 1)
   double duration_s = 0.0;     ///< > 0 overrides the scenario's duration_s
   RunPeer* peer = nullptr;     ///< in-process peer (not owned), e.g. the mock ECU
+  FrameSink* sink = nullptr;   ///< sees every stepped frame (not owned), e.g. a log recorder
 };
 
 struct RunResult {
