@@ -36,4 +36,19 @@ grep -q "gap of 2.0[0-9]* s at 2.2" "$WORK/gap.out" || fail "no gap notice on st
   | "$RIG" replay "$WORK/gap.lcmlog" --lcm-url "$URL" --paused > "$WORK/step.out" 2>&1
 cat "$WORK/step.out"
 grep -q "published 3 events" "$WORK/step.out" || fail "three steps did not publish three events"
+# Seek while paused: "g 2.0" then one step publishes the first event at or after 2.0 s from the
+# log's start (the gap log's frame 20, at 2.2 s); --loop plays the log again until "q".
+start_logger "$WORK/seek.lcmlog"
+{ sleep 0.5; echo "g 2.0"; sleep 0.3; echo s; sleep 0.5; echo q; } \
+  | "$RIG" replay "$WORK/gap.lcmlog" --lcm-url "$URL" --paused > "$WORK/seek.out" 2>&1
+stop_logger
+cat "$WORK/seek.out"
+frames=$("$HILRIG_BIN/bus_log" "$WORK/seek.lcmlog" | awk '$1 == "STATE" { print $3 }' | tr '\n' ' ')
+echo "after the seek: frames published: $frames"
+[ "$frames" = "20 " ] || fail "seek to 2.0 s then one step: expected frame 20 only"
+{ sleep 3; echo q; } | "$RIG" replay "$WORK/gap.lcmlog" --lcm-url "$URL" --fast --loop \
+  > "$WORK/loop.out" 2>&1
+cat "$WORK/loop.out"
+n=$(sed -n 's/.*published \([0-9]*\) events.*/\1/p' "$WORK/loop.out")
+[ "${n:-0}" -gt 40 ] || fail "--loop published ${n:-0} events of a 40-event log"
 echo PASS
