@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -110,7 +111,7 @@ int RunDemoCommand(const std::vector<std::string>& args, std::ostream& out, std:
   for (const std::string& s : {std::string("-o"), dir + "/report.html", std::string("--json"),
                                dir + "/report.json", std::string("--csv"), dir + "/csv"})
     argv.push_back(s);
-  out << "== report\n";
+  out << "== report" << std::endl;  // before the child's own output
   const int rc = Spawn(argv);
   if (rc != 0) {
     err << "rig demo: " << report << " failed (exit " << rc << ")\n";
