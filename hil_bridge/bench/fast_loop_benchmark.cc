@@ -20,7 +20,8 @@ void BM_FastLoopFrame(benchmark::State& state) {
       sim_core::LoadScenario(kSrc + "/rigs/scenarios/split_mu_stop_100kmh.toml");
   const sim_core::VehicleParams vp = sim_core::LoadVehicle(sc.vehicle_file);
   const sim_core::RoadParams road = sim_core::LoadRoad(sc.road_file);
-  hilrig::bridge::InProcessEcu ecu(kSrc + "/rigs/dbc/hilrig_abs.dbc", kSrc + "/rigs/dbc/hilrig_abs.map.toml", true);
+  hilrig::bridge::InProcessEcu ecu(kSrc + "/rigs/dbc/hilrig_abs.dbc",
+                                   kSrc + "/rigs/dbc/hilrig_abs.map.toml", true);
   sim_core::VehicleModel model(vp, road, sc.integration);
   model.Reset(sc.initial);
   sim_core::ModelInput in;
@@ -44,7 +45,8 @@ void BM_SplitMuStopWithAbs(benchmark::State& state) {
   const sim_core::RoadParams road = sim_core::LoadRoad(sc.road_file);
   double sim_s = 0;
   for (auto _ : state) {
-    hilrig::bridge::InProcessEcu ecu(kSrc + "/rigs/dbc/hilrig_abs.dbc", kSrc + "/rigs/dbc/hilrig_abs.map.toml", true);
+    hilrig::bridge::InProcessEcu ecu(kSrc + "/rigs/dbc/hilrig_abs.dbc",
+                                     kSrc + "/rigs/dbc/hilrig_abs.map.toml", true);
     sim_core::RunOptions ro;
     ro.peer = &ecu;
     const sim_core::RunResult r = sim_core::RunScenario(sc, vp, road, ro);

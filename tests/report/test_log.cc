@@ -285,8 +285,7 @@ Result WriteTestLog(const Options& opt) {
       break;
     }
     const std::int64_t utime = std::llround(model->time_s() * 1e6);
-    const bool ecu_used =
-        in.ecu_override[0] || in.ecu_override[1] || in.ecu_override[2] || in.ecu_override[3];
+    const bool ecu_used = in.any_ecu_override();
     sim_core::core::FillVehicleState(*model, in.driver, ecu_used, utime, &vs);
     log.Write(hilrig::channels::kVehicleState, vs, utime);
     di.utime = utime;

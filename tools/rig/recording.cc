@@ -64,8 +64,7 @@ void LogSink::AfterStep(double, const sim_core::VehicleModel& model,
                         const sim_core::ModelInput& in) {
   const double t_end = model.time_s();
   const auto utime = static_cast<std::int64_t>(std::llround(t_end * 1e6));
-  const bool ecu_used =
-      in.ecu_override[0] || in.ecu_override[1] || in.ecu_override[2] || in.ecu_override[3];
+  const bool ecu_used = in.any_ecu_override();
   sim_core::core::FillVehicleState(model, in.driver, ecu_used, utime, &vs_);
   w_->WriteMessage(hilrig::channels::kVehicleState, vs_, utime);
   di_.utime = utime;

@@ -180,8 +180,7 @@ class Collect : public sim_core::FrameSink {
   void AfterStep(double t_s, const sim_core::VehicleModel& model,
                  const sim_core::ModelInput& in) override {
     hilrig::vehicle_state_t s{};
-    const bool ecu =
-        in.ecu_override[0] || in.ecu_override[1] || in.ecu_override[2] || in.ecu_override[3];
+    const bool ecu = in.any_ecu_override();
     sim_core::core::FillVehicleState(
         model, in.driver, ecu, static_cast<std::int64_t>(std::llround(model.time_s() * 1e6)), &s);
     states.push_back(s);

@@ -38,6 +38,10 @@ struct ModelInput {
   /// ECU's hydraulic output, taken as the caliper pressure directly.
   std::array<bool, kNumCorners> ecu_override{{false, false, false, false}};
   std::array<double, kNumCorners> ecu_pressure_bar{{0, 0, 0, 0}};
+  /// Some wheel's caliper pressure is the ECU's this frame.
+  bool any_ecu_override() const {
+    return ecu_override[0] || ecu_override[1] || ecu_override[2] || ecu_override[3];
+  }
 };
 
 /// Derived quantities of the last frame, for logging, summaries and (later) LCM.
